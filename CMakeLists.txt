@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(bspline VERSION 0.1.0 DESCRIPTION "Interpolating B-splines, solved on the CPU" LANGUAGES CXX)
+
+option(BSPLINE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BSPLINE_BUILD_BENCH "Build the benchmark programs" ON)
+option(BSPLINE_BUILD_CLI "Build the bspline command-line tool" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+include(GNUInstallDirs)
+
+# One place for the warning flags every target of the project builds with.
+add_library(bspline_warnings INTERFACE)
+target_compile_options(bspline_warnings INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast>)
+add_library(bspline::warnings ALIAS bspline_warnings)
+
+add_subdirectory(core)
+if(BSPLINE_BUILD_CLI)
+  add_subdirectory(host)
+endif()
+if(BSPLINE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BSPLINE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# find_package(bspline) support: bspline::core (and, with the Vulkan layer, bspline::vulkan).
+include(CMakePackageConfigHelpers)
+install(TARGETS bspline_warnings EXPORT bspline-targets)
+install(EXPORT bspline-targets NAMESPACE bspline:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bspline)
+configure_package_config_file(cmake/bsplineConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/bsplineConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bspline)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/bsplineConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bsplineConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/bsplineConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bspline)

@@ -1,0 +1,21 @@
+# bspline::core: the math of the seed, pure C++20 (no Vulkan, no I/O).
+add_library(bspline_core
+  src/banded.cpp
+  src/boundary.cpp
+  src/cyclic.cpp
+  src/error.cpp
+  src/interpolate.cpp
+  src/knots.cpp
+  src/spline.cpp)
+add_library(bspline::core ALIAS bspline_core)
+set_target_properties(bspline_core PROPERTIES EXPORT_NAME core OUTPUT_NAME bspline_core)
+target_include_directories(bspline_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(bspline_core PUBLIC cxx_std_20)
+target_link_libraries(bspline_core PRIVATE $<BUILD_INTERFACE:bspline::warnings>)
+
+install(TARGETS bspline_core EXPORT bspline-targets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/bspline DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

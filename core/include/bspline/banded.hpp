@@ -1,0 +1,66 @@
+// Seed step 4: A c = d with A banded (never stored dense). LU with partial pivoting, factored
+// once and solved for every column of d; the periodic (cyclic) variant by a bordered
+// elimination. O(size * band^2) time, O(size * band) memory.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace bspline {
+
+// A square matrix whose row i holds entries only in columns i - lower .. i + upper. A cyclic
+// band matrix wraps those columns modulo size (periodic systems: corners top-right and
+// bottom-left). Each row keeps `lower` spare slots to the right for the fill-in of pivoting.
+class BandedMatrix {
+ public:
+  BandedMatrix(std::size_t size, int lower, int upper, bool cyclic = false);
+
+  std::size_t size() const noexcept { return size_; }
+  int lower() const noexcept { return lower_; }
+  int upper() const noexcept { return upper_; }
+  bool cyclic() const noexcept { return cyclic_; }
+
+  // Entry (row, row + offset), the column taken modulo size() when cyclic.
+  // Preconditions (asserted): -lower <= offset <= upper; the column exists when not cyclic.
+  double& at(std::size_t row, int offset);
+  double at(std::size_t row, int offset) const;
+
+  // Entry (row, column) of the full matrix, 0 outside the band; aliased cyclic offsets (tiny
+  // sizes) add up. For printing and tests.
+  double entry(std::size_t row, std::size_t column) const;
+  // The full matrix, row-major (small sizes only: printing, tests).
+  std::vector<double> to_dense() const;
+
+ private:
+  friend class BandedLU;
+  std::size_t size_;
+  int lower_, upper_;
+  bool cyclic_;
+  std::size_t width_;  // stored slots per row: lower + upper + 1 + lower (fill)
+  std::vector<double> data_;
+};
+
+// LU factors of a (non-cyclic) banded matrix, partial pivoting within the band.
+class BandedLU {
+ public:
+  // Factors in place, taking over the matrix storage.
+  // Throws Error(numerical) when a pivot is zero or negligible against the matrix's scale.
+  explicit BandedLU(BandedMatrix&& matrix);
+
+  std::size_t size() const noexcept { return a_.size_; }
+  // Overwrites rhs (size() rows of `columns` values, row-major) with the solution.
+  void solve(std::span<double> rhs, std::size_t columns) const;
+
+ private:
+  BandedMatrix a_;
+  std::vector<std::uint8_t> pivot_;         // row swapped with row k is k + pivot_[k] (<= lower)
+  std::vector<std::int16_t> row_exponent_;  // row i of A was multiplied by 2^-row_exponent_[i]
+};
+
+// Solves A x = rhs for every column of rhs (size() rows of `columns` values, row-major),
+// banded or cyclic, overwriting rhs. Throws Error(numerical) when A is (numerically) singular.
+void solve_banded(BandedMatrix&& matrix, std::span<double> rhs, std::size_t columns);
+
+}  // namespace bspline

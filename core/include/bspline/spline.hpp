@@ -1,0 +1,71 @@
+// The interpolating spline f(t) = sum_j c_j N_j^n(t) and its evaluation (seed, "Computing the
+// interpolating Bspline function"): find the span, run the basis triangle, sum n + 1 terms.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "bspline/boundary.hpp"
+
+namespace bspline {
+
+// What evaluation does with t outside the domain [t_0, t_m].
+enum class Extrapolation {
+  extend,    // continue the end polynomial piece (default for open splines)
+  clamp,     // evaluate at the nearest end of the domain
+  nan,       // NaN in every component
+  error,     // refuse the whole call (Error(domain) naming the first such t)
+  periodic,  // wrap into the domain by the period (default for periodic splines)
+};
+
+// Parses "extend" | "clamp" | "nan" | "error" | "periodic"; throws Error(parameter) otherwise.
+Extrapolation parse_extrapolation(std::string_view name);
+std::string_view to_string(Extrapolation mode);
+
+class Spline {
+ public:
+  // Takes a spline's parts: knots lambda_0..lambda_{m+2n}, strictly increasing and finite;
+  // coefficients row-major, (m + n) rows of `dimension` finite values; for a periodic spline
+  // the last n rows repeat the first n. `boundary` records how it was made.
+  // Throws Error(parameter) for a degree out of 1..max_degree or a zero dimension, and
+  // Error(data) for any inconsistent or non-finite part, naming it.
+  Spline(int degree, std::size_t dimension, std::vector<double> knots,
+         std::vector<double> coefficients, Boundary boundary);
+
+  int degree() const noexcept { return degree_; }
+  std::size_t dimension() const noexcept { return dimension_; }
+  bool periodic() const noexcept { return boundary_.kind == Boundary::Kind::periodic; }
+  const Boundary& boundary() const noexcept { return boundary_; }
+  std::span<const double> knots() const noexcept { return knots_; }
+  std::span<const double> coefficients() const noexcept { return coefficients_; }
+  std::size_t intervals() const noexcept { return knots_.size() - 2 * static_cast<std::size_t>(degree_) - 1; }
+  std::size_t coefficient_count() const noexcept { return intervals() + static_cast<std::size_t>(degree_); }
+  double domain_begin() const noexcept { return knots_[static_cast<std::size_t>(degree_)]; }
+  double domain_end() const noexcept { return knots_[knots_.size() - 1 - static_cast<std::size_t>(degree_)]; }
+  Extrapolation default_extrapolation() const noexcept {
+    return periodic() ? Extrapolation::periodic : Extrapolation::extend;
+  }
+
+  // Writes d^order f / dt^order at every t into out (t.size() rows of dimension() values,
+  // row-major). Orders above the degree give 0. Any order of t; sorted t costs O(1) per sample.
+  // Throws Error(parameter) for order < 0, a wrong out size, or periodic extrapolation of an
+  // open spline; Error(domain) under Extrapolation::error if some t is outside the domain or
+  // NaN (nothing is written then).
+  void evaluate(std::span<const double> t, std::span<double> out, int order = 0,
+                std::optional<Extrapolation> mode = {}) const;
+
+  // One t; returns dimension() values.
+  std::vector<double> evaluate(double t, int order = 0, std::optional<Extrapolation> mode = {}) const;
+
+ private:
+  int degree_;
+  std::size_t dimension_;
+  std::vector<double> knots_;
+  std::vector<double> coefficients_;
+  Boundary boundary_;
+};
+
+}  // namespace bspline

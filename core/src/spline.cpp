@@ -1,0 +1,164 @@
+#include "bspline/spline.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "bspline/basis.hpp"
+#include "bspline/error.hpp"
+#include "bspline/knots.hpp"
+#include "bspline/span.hpp"
+
+namespace bspline {
+
+Extrapolation parse_extrapolation(std::string_view name) {
+  for (Extrapolation mode : {Extrapolation::extend, Extrapolation::clamp, Extrapolation::nan,
+                             Extrapolation::error, Extrapolation::periodic}) {
+    if (name == to_string(mode)) return mode;
+  }
+  throw Error(ErrorKind::parameter, "unknown extrapolation mode '" + std::string(name) +
+                                        "' (expected extend, clamp, nan, error or periodic)");
+}
+
+std::string_view to_string(Extrapolation mode) {
+  switch (mode) {
+    case Extrapolation::extend: return "extend";
+    case Extrapolation::clamp: return "clamp";
+    case Extrapolation::nan: return "nan";
+    case Extrapolation::error: return "error";
+    case Extrapolation::periodic: return "periodic";
+  }
+  return "?";
+}
+
+Spline::Spline(int degree, std::size_t dimension, std::vector<double> knots,
+               std::vector<double> coefficients, Boundary boundary)
+    : degree_(degree),
+      dimension_(dimension),
+      knots_(std::move(knots)),
+      coefficients_(std::move(coefficients)),
+      boundary_(std::move(boundary)) {
+  if (degree_ < 1 || degree_ > max_degree) {
+    throw Error(ErrorKind::parameter, "degree " + std::to_string(degree_) + " is out of range 1.." +
+                                          std::to_string(max_degree));
+  }
+  if (dimension_ == 0) throw Error(ErrorKind::parameter, "the dimension must be at least 1");
+  const auto n = static_cast<std::size_t>(degree_);
+  if (knots_.size() < 2 * n + 2) {
+    throw Error(ErrorKind::data, "a degree-" + std::to_string(degree_) + " spline needs at least " +
+                                     std::to_string(2 * n + 2) + " knots, got " +
+                                     std::to_string(knots_.size()));
+  }
+  for (std::size_t i = 0; i < knots_.size(); ++i) {
+    if (!std::isfinite(knots_[i])) {
+      throw Error(ErrorKind::data, "knot " + std::to_string(i) + " = " + format_number(knots_[i]) +
+                                       " is not finite", i);
+    }
+    if (i > 0 && !(knots_[i] > knots_[i - 1])) {
+      throw Error(ErrorKind::data, "knot " + std::to_string(i) + " = " + format_number(knots_[i]) +
+                                       " is not greater than knot " + std::to_string(i - 1) + " = " +
+                                       format_number(knots_[i - 1]) + " (knots must increase)", i);
+    }
+  }
+  const std::size_t rows = knots_.size() - n - 1;
+  if (coefficients_.size() != rows * dimension_) {
+    throw Error(ErrorKind::data, std::to_string(knots_.size()) + " knots of degree " +
+                                     std::to_string(degree_) + " need " + std::to_string(rows) +
+                                     " coefficients of dimension " + std::to_string(dimension_) +
+                                     ", got " + std::to_string(coefficients_.size()) + " values");
+  }
+  for (std::size_t i = 0; i < coefficients_.size(); ++i) {
+    if (!std::isfinite(coefficients_[i])) {
+      throw Error(ErrorKind::data, "coefficient " + std::to_string(i / dimension_) + " component " +
+                                       std::to_string(i % dimension_) + " = " +
+                                       format_number(coefficients_[i]) + " is not finite",
+                  i / dimension_);
+    }
+  }
+  if (periodic()) {
+    const std::size_t m = intervals();
+    for (std::size_t i = 0; i < n * dimension_; ++i) {
+      const std::size_t wrapped = (i / dimension_) % m * dimension_ + i % dimension_;
+      if (coefficients_[m * dimension_ + i] != coefficients_[wrapped]) {
+        throw Error(ErrorKind::data, "periodic spline: coefficient " + std::to_string(m + i / dimension_) +
+                                         " must repeat coefficient " + std::to_string(wrapped / dimension_),
+                    m + i / dimension_);
+      }
+    }
+    const std::vector<double> expected = make_knots(
+        std::span<const double>(knots_).subspan(n, m + 1), degree_, true);
+    if (expected != knots_) {
+      throw Error(ErrorKind::data, "periodic spline: the knots outside the domain are not its periodic extension");
+    }
+  }
+}
+
+void Spline::evaluate(std::span<const double> t, std::span<double> out, int order,
+                      std::optional<Extrapolation> mode) const {
+  const Extrapolation how = mode.value_or(default_extrapolation());
+  if (order < 0) {
+    throw Error(ErrorKind::parameter, "derivative order " + std::to_string(order) + " is negative");
+  }
+  if (out.size() != t.size() * dimension_) {
+    throw Error(ErrorKind::parameter, "output holds " + std::to_string(out.size()) + " values, " +
+                                          std::to_string(t.size() * dimension_) + " needed");
+  }
+  if (how == Extrapolation::periodic && !periodic()) {
+    throw Error(ErrorKind::parameter, "periodic extrapolation needs a periodic spline (--bc periodic)");
+  }
+  const double a = domain_begin();
+  const double b = domain_end();
+  if (how == Extrapolation::error) {
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (!(t[i] >= a && t[i] <= b)) {
+        throw Error(ErrorKind::domain, "t = " + format_number(t[i]) + " (sample " + std::to_string(i) +
+                                           ") is outside the domain [" + format_number(a) + ", " +
+                                           format_number(b) + "]", i);
+      }
+    }
+  }
+  const std::size_t d = dimension_;
+  if (order > degree_) {
+    std::fill(out.begin(), out.end(), 0.0);
+    return;
+  }
+  const double period = b - a;
+  const double* c = coefficients_.data();
+  std::array<double, max_degree + 1> N;
+  std::size_t hint = static_cast<std::size_t>(degree_);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    double x = t[i];
+    double* value = out.data() + i * d;
+    if (!(x >= a && x <= b)) {  // outside, or NaN
+      if (how == Extrapolation::nan) {
+        std::fill(value, value + d, std::numeric_limits<double>::quiet_NaN());
+        continue;
+      }
+      if (how == Extrapolation::clamp) {
+        x = x < a ? a : (x > b ? b : x);
+      } else if (how == Extrapolation::periodic) {
+        x = a + std::fmod(x - a, period);
+        if (x < a) x += period;
+      }
+    }
+    const std::size_t j = find_span(knots_, degree_, x, hint);
+    hint = j;
+    basis_functions(knots_, degree_, j, x, order, N);
+    const double* cj = c + (j - static_cast<std::size_t>(degree_)) * d;
+    for (std::size_t k = 0; k < d; ++k) {
+      double sum = 0.0;
+      for (int r = 0; r <= degree_; ++r) sum += cj[static_cast<std::size_t>(r) * d + k] * N[static_cast<std::size_t>(r)];
+      value[k] = sum;
+    }
+  }
+}
+
+std::vector<double> Spline::evaluate(double t, int order, std::optional<Extrapolation> mode) const {
+  std::vector<double> value(dimension_);
+  evaluate(std::span<const double>(&t, 1), value, order, mode);
+  return value;
+}
+
+}  // namespace bspline

@@ -1,0 +1,178 @@
+#include "commands.hpp"
+
+#include <sys/statvfs.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <vector>
+
+#include "bspline/error.hpp"
+#include "bspline/interpolate.hpp"
+#include "io.hpp"
+#include "output.hpp"
+#include "spline_json.hpp"
+
+namespace bspline::cli {
+namespace {
+
+constexpr std::size_t chunk_samples = 1 << 16;
+
+Error usage(const std::string& message) { return Error(ErrorKind::parameter, message); }
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(ErrorKind::data, path + ": cannot open: " + std::strerror(errno));
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+Boundary boundary_for(const SplineSource& source, int degree) {
+  if (source.boundary) return parse_boundary(*source.boundary);
+  if (degree % 2 == 0) {
+    throw usage("--degree " + std::to_string(degree) +
+                ": even degrees must name their end conditions with --bc (natural needs an odd "
+                "degree), e.g. --bc \"L1=0\" or --bc periodic");
+  }
+  return Boundary::natural();
+}
+
+// --count K: a positive integer, also written like 1e7.
+std::size_t parse_count(const std::string& text) {
+  double value = 0.0;
+  if (!parse_double(text, value) || !(value >= 1) || value != std::floor(value) || value > 9.007199254740992e15) {
+    throw usage("--count " + text + ": expected a whole number of samples >= 1");
+  }
+  return static_cast<std::size_t>(value);
+}
+
+// --range A:B
+std::pair<double, double> parse_range(const std::string& text) {
+  const std::size_t colon = text.find(':');
+  double a = 0.0;
+  double b = 0.0;
+  if (colon == std::string::npos || !parse_double(std::string_view(text).substr(0, colon), a) ||
+      !parse_double(std::string_view(text).substr(colon + 1), b) || !std::isfinite(a) || !std::isfinite(b)) {
+    throw usage("--range " + text + ": expected A:B with finite numbers A and B");
+  }
+  return {a, b};
+}
+
+// Refuses a job whose output cannot fit on its file system, before anything is written.
+void check_space(const std::string& output, SampleFormat format, std::size_t count, std::size_t dimension) {
+  if (output.empty() || output == "-") return;
+  const std::size_t slash = output.rfind('/');
+  const std::string folder = slash == std::string::npos ? "." : output.substr(0, slash + 1);
+  struct statvfs info {};
+  if (::statvfs(folder.c_str(), &info) != 0) return;  // unknown: let the writes report it
+  const double available = static_cast<double>(info.f_bavail) * static_cast<double>(info.f_frsize);
+  const double needed = sample_output_bytes(format, static_cast<double>(count), dimension);
+  if (needed > available) {
+    throw Error(ErrorKind::data, output + ": the output needs " + format_number(needed) + " bytes" +
+                                     (format == SampleFormat::csv ? " or more" : "") + ", the file system has " +
+                                     format_number(available) + " free");
+  }
+}
+
+std::string csv_header(std::size_t dimension) {
+  std::string header = "t";
+  for (std::size_t k = 1; k <= dimension; ++k) header += ",v" + std::to_string(k);
+  return header;
+}
+
+}  // namespace
+
+Spline load_spline(const SplineSource& source) {
+  if (!source.spline_file.empty()) {
+    if (!source.input.empty()) throw usage("give either INPUT or --spline FILE, not both");
+    if (source.degree || source.boundary) throw usage("--degree and --bc apply to INPUT points, not to --spline");
+    return spline_from_json(source.spline_file, read_text(source.spline_file));
+  }
+  if (source.input.empty()) throw usage("no input: give a points file (INPUT) or --spline FILE.json");
+  const int degree = source.degree.value_or(3);
+  const Boundary boundary = boundary_for(source, degree);
+  const PointTable table = read_points(source.input);
+  try {
+    return interpolate(table.points(), degree, boundary);
+  } catch (const Error& e) {
+    rethrow_located(e, table);
+  }
+}
+
+void run_fit(const SplineSource& source, const std::string& output) {
+  if (!source.spline_file.empty()) throw usage("fit takes a points file, not --spline");
+  const Spline spline = load_spline(source);
+  OutputFile file(output);
+  file.write(spline_to_json(spline));
+  file.commit();
+}
+
+void run_sample(const SampleOptions& options) {
+  if (options.device != "cpu") {
+    throw usage("--device " + options.device + ": this build evaluates on the CPU only (--device cpu)");
+  }
+  if (options.count.has_value() == options.at.has_value()) {
+    throw usage("give exactly one of --count K or --at FILE");
+  }
+  if (options.range && !options.count) throw usage("--range applies to --count, not to --at");
+  if (options.derivative < 0) throw usage("--derivative " + std::to_string(options.derivative) + ": must be >= 0");
+  const SampleFormat format = sample_format_for(options.output);
+  std::optional<Extrapolation> mode;
+  if (options.extrapolate) mode = parse_extrapolation(*options.extrapolate);
+  const std::size_t count = options.count ? parse_count(*options.count) : 0;
+  const std::optional<std::pair<double, double>> range =
+      options.range ? std::optional(parse_range(*options.range)) : std::nullopt;
+
+  const Spline spline = load_spline(options.source);
+  const Extrapolation how = mode.value_or(spline.default_extrapolation());
+  std::vector<double> positions;  // --at
+  std::size_t total = count;
+  double a = range ? range->first : spline.domain_begin();
+  double b = range ? range->second : spline.domain_end();
+  if (options.at) {
+    positions = read_sample_positions(*options.at);
+    total = positions.size();
+    a = *std::min_element(positions.begin(), positions.end());
+    b = *std::max_element(positions.begin(), positions.end());
+  }
+  // Refuse before writing anything: a mode error on some sample, or an output that cannot fit.
+  if (how == Extrapolation::periodic && !spline.periodic()) {
+    throw usage("--extrapolate periodic needs a periodic spline (--bc periodic)");
+  }
+  if (how == Extrapolation::error) {
+    for (double t : {a, b}) {
+      if (t < spline.domain_begin() || t > spline.domain_end()) {
+        const auto at = options.at ? std::find(positions.begin(), positions.end(), t) - positions.begin() : 0;
+        throw Error(ErrorKind::domain,
+                    (options.at ? *options.at + ": sample " + std::to_string(at + 1) + ": " : std::string("--range: ")) +
+                        "t = " + format_number(t) + " is outside the domain [" + format_number(spline.domain_begin()) +
+                        ", " + format_number(spline.domain_end()) + "] (--extrapolate error)");
+      }
+    }
+  }
+  check_space(options.output, format, total, spline.dimension());
+
+  OutputFile file(options.output);
+  SampleWriter writer(file, format, spline.dimension(), total, csv_header(spline.dimension()));
+  const double step = total > 1 ? (b - a) / static_cast<double>(total - 1) : 0.0;
+  std::vector<double> t(std::min(total, chunk_samples));
+  std::vector<double> values(t.size() * spline.dimension());
+  for (std::size_t first = 0; first < total; first += chunk_samples) {
+    const std::size_t n = std::min(chunk_samples, total - first);
+    std::span<double> chunk_t(t.data(), n);
+    if (options.at) {
+      std::copy_n(positions.begin() + static_cast<std::ptrdiff_t>(first), n, chunk_t.begin());
+    } else {
+      // numpy.linspace's rule: i * step + a, and exactly b at the end.
+      for (std::size_t i = 0; i < n; ++i) chunk_t[i] = static_cast<double>(first + i) * step + a;
+      if (first + n == total && total > 1) chunk_t[n - 1] = b;
+    }
+    std::span<double> chunk_values(values.data(), n * spline.dimension());
+    spline.evaluate(chunk_t, chunk_values, options.derivative, how);
+    writer.write(chunk_t, chunk_values);
+  }
+  file.commit();
+}
+
+}  // namespace bspline::cli

@@ -1,0 +1,43 @@
+// The subcommands of the `bspline` executable. Each throws bspline::Error on failure; main()
+// alone turns errors into a message and an exit code.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "bspline/spline.hpp"
+
+namespace bspline::cli {
+
+// Where the spline comes from: points to interpolate, or a spline file from `bspline fit`.
+struct SplineSource {
+  std::string input;        // points file (.npy or text)
+  std::string spline_file;  // --spline FILE.json
+  std::optional<int> degree;
+  std::optional<std::string> boundary;  // --bc SPEC
+};
+
+struct SampleOptions {
+  SplineSource source;
+  std::optional<std::string> count;  // --count K
+  std::optional<std::string> range;  // --range A:B
+  std::optional<std::string> at;     // --at FILE
+  int derivative = 0;
+  std::optional<std::string> extrapolate;
+  std::string device = "cpu";
+  std::string output;  // "" or "-" = stdout (CSV)
+};
+
+// Reads the points (or the spline file) and returns the spline. Throws Error.
+Spline load_spline(const SplineSource& source);
+
+// bspline fit: writes the spline JSON to `output` (stdout when empty).
+void run_fit(const SplineSource& source, const std::string& output);
+
+// bspline sample: evaluates the spline and streams the samples to the output.
+void run_sample(const SampleOptions& options);
+
+// bspline demo: the seed's worked example, step by step, on stdout.
+void run_demo();
+
+}  // namespace bspline::cli

@@ -1,0 +1,88 @@
+// The `bspline` executable: subcommands fit, sample, demo. This is the one place where errors
+// become a one-line message on stderr and an exit code: 1 for bad input (files, data,
+// numerics), 2 for bad usage (options).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "bspline/error.hpp"
+#include "commands.hpp"
+
+namespace {
+
+constexpr int exit_bad_input = 1;
+constexpr int exit_bad_usage = 2;
+
+int fail(const std::string& message, int code) {
+  std::string line = message;
+  for (char& c : line) {
+    if (c == '\n') c = ' ';
+  }
+  std::fprintf(stderr, "bspline: error: %s\n", line.c_str());
+  return code;
+}
+
+void add_source_options(CLI::App& command, bspline::cli::SplineSource& source) {
+  command.add_option("--degree", source.degree, "degree n of the spline, 1..15 (default 3)");
+  command.add_option("--bc", source.boundary,
+                     "end conditions: natural (default for odd degrees) | periodic | "
+                     "items L<order>=<v> / R<order>=<v>, e.g. \"L1=0.5 R1=-2\"");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace bspline::cli;
+  CLI::App app{"bspline: interpolating B-splines (seed: CIS462/562 notes). "
+               "See README.md for the formats."};
+  app.require_subcommand(1);
+
+  SplineSource fit_source;
+  std::string fit_output;
+  CLI::App* fit = app.add_subcommand("fit", "interpolate points and write the spline as JSON");
+  fit->add_option("INPUT", fit_source.input, "points: .npy (float64, rows t,v1..vd) or text rows t,v1,...,vd")
+      ->required();
+  add_source_options(*fit, fit_source);
+  fit->add_option("-o,--output", fit_output, "spline JSON file (default: stdout)");
+
+  SampleOptions sample_options;
+  CLI::App* sample = app.add_subcommand("sample", "evaluate the spline (or a derivative) at many t");
+  sample->add_option("INPUT", sample_options.source.input, "points file, as for fit");
+  sample->add_option("--spline", sample_options.source.spline_file, "a spline JSON file from bspline fit");
+  add_source_options(*sample, sample_options.source);
+  sample->add_option("--count", sample_options.count, "K samples A + i(B-A)/(K-1), both ends included");
+  sample->add_option("--range", sample_options.range, "A:B for --count (default: the domain)");
+  sample->add_option("--at", sample_options.at, "a file of sample positions, one t per line");
+  sample->add_option("--derivative", sample_options.derivative, "derivative order D (default 0)");
+  sample->add_option("--extrapolate", sample_options.extrapolate,
+                     "outside the domain: extend (default) | clamp | nan | error | periodic "
+                     "(default for periodic splines)");
+  sample->add_option("--device", sample_options.device, "where to evaluate: cpu");
+  sample->add_option("-o,--output", sample_options.output, "output .csv | .f32 | .f64 | .npy (default: CSV on stdout)");
+
+  CLI::App* demo = app.add_subcommand("demo", "the seed's worked example, step by step");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return fail(std::string(e.what()) + " (see bspline --help)", exit_bad_usage);
+  }
+
+  try {
+    if (fit->parsed()) run_fit(fit_source, fit_output);
+    if (sample->parsed()) run_sample(sample_options);
+    if (demo->parsed()) run_demo();
+    return 0;
+  } catch (const bspline::Error& e) {
+    return fail(e.what(), e.kind() == bspline::ErrorKind::parameter ? exit_bad_usage : exit_bad_input);
+  } catch (const std::bad_alloc&) {
+    return fail("out of memory", exit_bad_input);
+  } catch (const std::exception& e) {
+    return fail(e.what(), exit_bad_input);
+  }
+}

@@ -1,0 +1,166 @@
+#include "output.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <bit>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <utility>
+
+#include "bspline/error.hpp"
+#include "npy.hpp"
+#include "spline_json.hpp"
+
+namespace bspline::cli {
+namespace {
+
+bool is_stdout(const std::string& path) { return path.empty() || path == "-"; }
+
+Error write_error(const std::string& path, int error_number) {
+  return Error(ErrorKind::data, (is_stdout(path) ? std::string("stdout") : path) + ": write failed: " +
+                                    std::strerror(error_number));
+}
+
+}  // namespace
+
+OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
+  if (is_stdout(path_)) {
+    stream_ = stdout;
+    return;
+  }
+  const std::size_t slash = path_.rfind('/');
+  const std::string folder = slash == std::string::npos ? "." : path_.substr(0, slash + 1);
+  const std::string name = slash == std::string::npos ? path_ : path_.substr(slash + 1);
+  if (name.empty()) throw Error(ErrorKind::parameter, path_ + ": the output path names a folder, not a file");
+  std::string pattern = (slash == std::string::npos ? std::string() : folder) + "." + name + ".tmp-XXXXXX";
+  const int fd = ::mkstemp(pattern.data());
+  if (fd < 0) throw Error(ErrorKind::data, path_ + ": cannot create the output file: " + std::strerror(errno));
+  ::fchmod(fd, 0644);
+  temporary_ = pattern;
+  stream_ = ::fdopen(fd, "wb");
+  if (stream_ == nullptr) {
+    const int saved = errno;
+    ::close(fd);
+    ::unlink(temporary_.c_str());
+    throw write_error(path_, saved);
+  }
+}
+
+OutputFile::OutputFile(OutputFile&& other) noexcept
+    : path_(std::move(other.path_)),
+      temporary_(std::move(other.temporary_)),
+      stream_(std::exchange(other.stream_, nullptr)),
+      committed_(other.committed_) {}
+
+OutputFile::~OutputFile() {
+  if (stream_ == nullptr || temporary_.empty()) return;
+  if (!committed_) {
+    std::fclose(stream_);
+    ::unlink(temporary_.c_str());
+  }
+}
+
+void OutputFile::write(std::string_view bytes) {
+  if (bytes.empty()) return;
+  if (std::fwrite(bytes.data(), 1, bytes.size(), stream_) != bytes.size()) throw write_error(path_, errno);
+}
+
+void OutputFile::commit() {
+  if (std::fflush(stream_) != 0) throw write_error(path_, errno);
+  if (temporary_.empty()) {  // stdout
+    committed_ = true;
+    return;
+  }
+  const int closed = std::fclose(stream_);
+  const int saved = errno;
+  stream_ = nullptr;
+  if (closed != 0) {
+    ::unlink(temporary_.c_str());
+    throw write_error(path_, saved);
+  }
+  if (std::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    const int rename_errno = errno;
+    ::unlink(temporary_.c_str());
+    throw Error(ErrorKind::data, path_ + ": cannot create the output file: " + std::strerror(rename_errno));
+  }
+  committed_ = true;
+}
+
+SampleFormat sample_format_for(const std::string& path) {
+  if (is_stdout(path)) return SampleFormat::csv;
+  const std::size_t dot = path.rfind('.');
+  std::string extension = dot == std::string::npos ? "" : path.substr(dot);
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".csv") return SampleFormat::csv;
+  if (extension == ".f32") return SampleFormat::f32;
+  if (extension == ".f64") return SampleFormat::f64;
+  if (extension == ".npy") return SampleFormat::npy;
+  throw Error(ErrorKind::parameter, "-o " + path + ": unknown output format '" + extension +
+                                        "' (use .csv, .f32, .f64 or .npy)");
+}
+
+double sample_output_bytes(SampleFormat format, double count, std::size_t dimension) {
+  const auto d = static_cast<double>(dimension);
+  switch (format) {
+    case SampleFormat::f32: return count * d * 4;
+    case SampleFormat::f64: return count * d * 8;
+    case SampleFormat::npy: return 128 + count * (d + 1) * 8;
+    case SampleFormat::csv: return count * (d + 1) * 2;  // at least one digit and a separator each
+  }
+  return 0;
+}
+
+SampleWriter::SampleWriter(OutputFile& file, SampleFormat format, std::size_t dimension, std::size_t total,
+                           std::string_view header)
+    : file_(file), format_(format), dimension_(dimension) {
+  static_assert(std::endian::native == std::endian::little, "raw outputs are written little-endian");
+  if (format_ == SampleFormat::csv) {
+    file_.write("# " + std::string(header) + "\n");
+  } else if (format_ == SampleFormat::npy) {
+    file_.write(npy_header({total, dimension_ + 1}));
+  }
+}
+
+void SampleWriter::write(std::span<const double> t, std::span<const double> values) {
+  const std::size_t d = dimension_;
+  buffer_.clear();
+  switch (format_) {
+    case SampleFormat::csv:
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        append_number(buffer_, t[i]);
+        for (std::size_t k = 0; k < d; ++k) {
+          buffer_ += ',';
+          append_number(buffer_, values[i * d + k]);
+        }
+        buffer_ += '\n';
+      }
+      break;
+    case SampleFormat::f32: {
+      buffer_.resize(values.size() * sizeof(float));
+      char* out = buffer_.data();
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        const auto v = static_cast<float>(values[i]);
+        std::memcpy(out + i * sizeof(float), &v, sizeof(float));
+      }
+      break;
+    }
+    case SampleFormat::f64:
+      buffer_.assign(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(double));
+      break;
+    case SampleFormat::npy:
+      buffer_.resize(t.size() * (d + 1) * sizeof(double));
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        char* row = buffer_.data() + i * (d + 1) * sizeof(double);
+        std::memcpy(row, &t[i], sizeof(double));
+        std::memcpy(row + sizeof(double), values.data() + i * d, d * sizeof(double));
+      }
+      break;
+  }
+  file_.write(buffer_);
+}
+
+}  // namespace bspline::cli

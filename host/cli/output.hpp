@@ -1,0 +1,63 @@
+// Writing results: a file that appears only when complete (written to a temporary file beside
+// it, then renamed), and the sample formats (.csv, .f32, .f64, .npy).
+#pragma once
+
+#include <cstddef>
+#include <cstdio>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace bspline::cli {
+
+// An output destination: "-" (or empty) is stdout; a path is written through a temporary file
+// in the same folder and renamed over `path` by commit(). Destroying an uncommitted file
+// removes the temporary, so a failed run leaves no output. Movable, not copyable.
+class OutputFile {
+ public:
+  explicit OutputFile(std::string path);
+  OutputFile(OutputFile&&) noexcept;
+  OutputFile& operator=(OutputFile&&) = delete;
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  ~OutputFile();
+
+  // Throws Error(data) "PATH: write failed: ..." on any error.
+  void write(std::string_view bytes);
+  void commit();
+  const std::string& path() const noexcept { return path_; }
+
+ private:
+  std::string path_;
+  std::string temporary_;
+  std::FILE* stream_ = nullptr;
+  bool committed_ = false;
+};
+
+enum class SampleFormat { csv, f32, f64, npy };
+
+// The format for an output path by its extension; stdout ("-" or empty) is CSV.
+// Throws Error(parameter) for any other extension.
+SampleFormat sample_format_for(const std::string& path);
+
+// Bytes a job of `count` samples of `dimension` values needs in a format (CSV: a lower bound).
+double sample_output_bytes(SampleFormat format, double count, std::size_t dimension);
+
+// Streams samples (t, v_1..v_d) into an OutputFile in one of the sample formats.
+class SampleWriter {
+ public:
+  // `total` is the number of samples that will be written (the .npy header holds it);
+  // `header` the CSV comment line (without '#').
+  SampleWriter(OutputFile& file, SampleFormat format, std::size_t dimension, std::size_t total,
+               std::string_view header);
+  // values: t.size() rows of `dimension` values.
+  void write(std::span<const double> t, std::span<const double> values);
+
+ private:
+  OutputFile& file_;
+  SampleFormat format_;
+  std::size_t dimension_;
+  std::string buffer_;
+};
+
+}  // namespace bspline::cli
