@@ -1,4 +1,4 @@
-// solve_banded(): the plain band goes straight to BandedLU; a cyclic band is split as
+// BandedSolver: the plain band goes straight to BandedLU; a cyclic band is split as
 //   [A11 A12] [x1]   [b1]      A11: the leading (size - w) rows and columns, a plain band,
 //   [A21 A22] [x2] = [b2],     w = max(lower, upper) border rows/columns holding the corners,
 // and solved through the w x w Schur complement S = A22 - A21 A11^-1 A12: O(size * w * band).
@@ -15,38 +15,58 @@
 namespace bspline {
 namespace {
 
-// Dense LU with partial pivoting, in place: a is n x n row-major, b is n x columns.
-void dense_solve(std::vector<double> a, std::size_t n, double scale, std::span<double> b,
-                 std::size_t columns, std::size_t system_size) {
-  const double negligible = singular_threshold(scale, n);
-  for (std::size_t k = 0; k < n; ++k) {
-    std::size_t p = k;
-    for (std::size_t r = k + 1; r < n; ++r) {
-      if (std::abs(a[r * n + k]) > std::abs(a[p * n + k])) p = r;
-    }
-    if (!(std::abs(a[p * n + k]) > negligible)) throw singular_error(system_size - n + k, system_size);
-    if (p != k) {
-      std::swap_ranges(a.begin() + static_cast<std::ptrdiff_t>(k * n),
-                       a.begin() + static_cast<std::ptrdiff_t>((k + 1) * n),
-                       a.begin() + static_cast<std::ptrdiff_t>(p * n));
-      std::swap_ranges(b.begin() + static_cast<std::ptrdiff_t>(k * columns),
-                       b.begin() + static_cast<std::ptrdiff_t>((k + 1) * columns),
-                       b.begin() + static_cast<std::ptrdiff_t>(p * columns));
-    }
-    for (std::size_t r = k + 1; r < n; ++r) {
-      const double l = a[r * n + k] / a[k * n + k];
-      if (l == 0.0) continue;
-      for (std::size_t c = k + 1; c < n; ++c) a[r * n + c] -= l * a[k * n + c];
-      for (std::size_t j = 0; j < columns; ++j) b[r * columns + j] -= l * b[k * columns + j];
+// Dense LU with partial pivoting of a small n x n matrix (row-major).
+class DenseLU {
+ public:
+  // `scale` is the largest entry of the system this matrix belongs to, `offset` where its
+  // rows start there (for the message).
+  DenseLU(std::vector<double> a, std::size_t n, double scale, std::size_t offset, std::size_t system_size)
+      : n_(n), a_(std::move(a)), pivot_(n) {
+    const double negligible = singular_threshold(scale, n);
+    for (std::size_t k = 0; k < n; ++k) {
+      std::size_t p = k;
+      for (std::size_t r = k + 1; r < n; ++r) {
+        if (std::abs(a_[r * n + k]) > std::abs(a_[p * n + k])) p = r;
+      }
+      if (!(std::abs(a_[p * n + k]) > negligible)) throw singular_error(offset + k, system_size);
+      pivot_[k] = p;
+      // Swap only the active columns: the multipliers of earlier steps stay with their step,
+      // so that solve() can apply each swap just before that step's elimination.
+      if (p != k) {
+        for (std::size_t c = k; c < n; ++c) std::swap(a_[k * n + c], a_[p * n + c]);
+      }
+      for (std::size_t r = k + 1; r < n; ++r) {
+        const double l = a_[r * n + k] / a_[k * n + k];
+        a_[r * n + k] = l;
+        for (std::size_t c = k + 1; c < n; ++c) a_[r * n + c] -= l * a_[k * n + c];
+      }
     }
   }
-  for (std::size_t k = n; k-- > 0;) {
-    for (std::size_t c = k + 1; c < n; ++c) {
-      for (std::size_t j = 0; j < columns; ++j) b[k * columns + j] -= a[k * n + c] * b[c * columns + j];
+
+  void solve(std::span<double> b, std::size_t columns) const {
+    const std::size_t n = n_;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (pivot_[k] != k) {
+        for (std::size_t j = 0; j < columns; ++j) std::swap(b[k * columns + j], b[pivot_[k] * columns + j]);
+      }
+      for (std::size_t r = k + 1; r < n; ++r) {
+        const double l = a_[r * n + k];
+        for (std::size_t j = 0; j < columns; ++j) b[r * columns + j] -= l * b[k * columns + j];
+      }
     }
-    for (std::size_t j = 0; j < columns; ++j) b[k * columns + j] /= a[k * n + k];
+    for (std::size_t k = n; k-- > 0;) {
+      for (std::size_t c = k + 1; c < n; ++c) {
+        for (std::size_t j = 0; j < columns; ++j) b[k * columns + j] -= a_[k * n + c] * b[c * columns + j];
+      }
+      for (std::size_t j = 0; j < columns; ++j) b[k * columns + j] /= a_[k * n + k];
+    }
   }
-}
+
+ private:
+  std::size_t n_;
+  std::vector<double> a_;
+  std::vector<std::size_t> pivot_;
+};
 
 double max_abs_entry(const BandedMatrix& a) {
   double scale = 0.0;
@@ -56,75 +76,99 @@ double max_abs_entry(const BandedMatrix& a) {
   return scale;
 }
 
-void solve_cyclic(const BandedMatrix& a, std::span<double> rhs, std::size_t columns) {
+struct Entry {
+  std::size_t row, column;
+  double value;
+};
+
+}  // namespace
+
+struct BandedSolver::Cyclic {
+  std::size_t n1 = 0, w = 0;
+  std::vector<double> x12;     // A11^-1 A12, n1 x w
+  std::vector<Entry> border;   // the entries of A21 (rows relative to n1)
+  std::unique_ptr<DenseLU> s;  // Schur complement, or the whole matrix when small
+};
+
+BandedSolver::BandedSolver(BandedMatrix&& a) : size_(a.size()) {
+  if (!a.cyclic()) {
+    band_ = std::make_unique<BandedLU>(std::move(a));
+    return;
+  }
   const std::size_t n = a.size();
   const int kl = a.lower();
   const int ku = a.upper();
-  const auto w = static_cast<std::size_t>(std::max(kl, ku));
+  cyclic_ = std::make_unique<Cyclic>();
+  Cyclic& c = *cyclic_;
+  c.w = static_cast<std::size_t>(std::max(kl, ku));
   const double scale = max_abs_entry(a);
-  // Small systems (where the corners would overlap the band) are solved dense.
-  if (n <= 2 * static_cast<std::size_t>(kl + ku + 1) + w) {
-    dense_solve(a.to_dense(), n, scale, rhs, columns, n);
+  // Small systems (where the corners would overlap the band) are factored dense.
+  if (n <= 2 * static_cast<std::size_t>(kl + ku + 1) + c.w) {
+    c.s = std::make_unique<DenseLU>(a.to_dense(), n, scale, 0, n);
     return;
   }
-  const std::size_t n1 = n - w;
-  // Visits every stored entry of rows [row_begin, row_end) as (row, column, value).
-  auto for_each_entry = [&](std::size_t row_begin, std::size_t row_end, auto&& visit) {
-    for (std::size_t i = row_begin; i < row_end; ++i) {
-      for (int o = -kl; o <= ku; ++o) {
-        const double v = a.at(i, o);
-        if (v == 0.0) continue;
-        const auto c = static_cast<std::size_t>(
-            (static_cast<std::ptrdiff_t>(i + n) + o) % static_cast<std::ptrdiff_t>(n));
-        visit(i, c, v);
+  c.n1 = n - c.w;
+  const std::size_t n1 = c.n1;
+  const std::size_t w = c.w;
+  BandedMatrix a11(n1, kl, ku);
+  c.x12.assign(n1 * w, 0.0);
+  std::vector<double> s(w * w, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int o = -kl; o <= ku; ++o) {
+      const double v = a.at(i, o);
+      if (v == 0.0) continue;
+      const auto col = static_cast<std::size_t>((static_cast<std::ptrdiff_t>(i + n) + o) % static_cast<std::ptrdiff_t>(n));
+      if (i < n1 && col < n1) {
+        a11.at(i, static_cast<int>(static_cast<std::ptrdiff_t>(col) - static_cast<std::ptrdiff_t>(i))) = v;
+      } else if (i < n1) {
+        c.x12[i * w + (col - n1)] += v;
+      } else if (col >= n1) {
+        s[(i - n1) * w + (col - n1)] += v;
+      } else {
+        c.border.push_back({i - n1, col, v});
       }
     }
-  };
+  }
+  band_ = std::make_unique<BandedLU>(std::move(a11));
+  band_->solve(c.x12, w);
+  for (const Entry& e : c.border) {
+    for (std::size_t k = 0; k < w; ++k) s[e.row * w + k] -= e.value * c.x12[e.column * w + k];
+  }
+  c.s = std::make_unique<DenseLU>(std::move(s), w, scale, n1, n);
+}
 
-  BandedMatrix a11(n1, kl, ku);
-  std::vector<double> x12(n1 * w, 0.0);  // A12, then A11^-1 A12
-  for_each_entry(0, n1, [&](std::size_t i, std::size_t c, double v) {
-    if (c < n1) {
-      a11.at(i, static_cast<int>(static_cast<std::ptrdiff_t>(c) - static_cast<std::ptrdiff_t>(i))) = v;
-    } else {
-      x12[i * w + (c - n1)] += v;
-    }
-  });
-  const BandedLU lu11(std::move(a11));
-  lu11.solve(x12, w);
+BandedSolver::BandedSolver(BandedSolver&&) noexcept = default;
+BandedSolver& BandedSolver::operator=(BandedSolver&&) noexcept = default;
+BandedSolver::~BandedSolver() = default;
 
-  // S = A22 - A21 X12 and z = b2 - A21 y1, from the sparse border rows.
-  std::span<double> y1 = rhs.first(n1 * columns);
-  std::span<double> b2 = rhs.subspan(n1 * columns);
-  lu11.solve(y1, columns);
-  std::vector<double> s(w * w, 0.0);
-  for_each_entry(n1, n, [&](std::size_t i, std::size_t c, double v) {
-    const std::size_t r = i - n1;
-    if (c >= n1) {
-      s[r * w + (c - n1)] += v;
-    } else {
-      for (std::size_t k = 0; k < w; ++k) s[r * w + k] -= v * x12[c * w + k];
-      for (std::size_t j = 0; j < columns; ++j) b2[r * columns + j] -= v * y1[c * columns + j];
-    }
-  });
-  dense_solve(std::move(s), w, scale, b2, columns, n);  // b2 now holds x2
-  for (std::size_t i = 0; i < n1; ++i) {
-    for (std::size_t k = 0; k < w; ++k) {
-      const double x = x12[i * w + k];
+void BandedSolver::solve(std::span<double> rhs, std::size_t columns) const {
+  assert(rhs.size() == size_ * columns);
+  if (!cyclic_) {
+    band_->solve(rhs, columns);
+    return;
+  }
+  const Cyclic& c = *cyclic_;
+  if (c.n1 == 0) {
+    c.s->solve(rhs, columns);
+    return;
+  }
+  std::span<double> y1 = rhs.first(c.n1 * columns);
+  std::span<double> b2 = rhs.subspan(c.n1 * columns);
+  band_->solve(y1, columns);
+  for (const Entry& e : c.border) {
+    for (std::size_t j = 0; j < columns; ++j) b2[e.row * columns + j] -= e.value * y1[e.column * columns + j];
+  }
+  c.s->solve(b2, columns);  // b2 now holds x2
+  for (std::size_t i = 0; i < c.n1; ++i) {
+    for (std::size_t k = 0; k < c.w; ++k) {
+      const double x = c.x12[i * c.w + k];
       for (std::size_t j = 0; j < columns; ++j) y1[i * columns + j] -= x * b2[k * columns + j];
     }
   }
 }
 
-}  // namespace
-
 void solve_banded(BandedMatrix&& matrix, std::span<double> rhs, std::size_t columns) {
-  assert(rhs.size() == matrix.size() * columns);
-  if (matrix.cyclic()) {
-    solve_cyclic(matrix, rhs, columns);
-  } else {
-    BandedLU(std::move(matrix)).solve(rhs, columns);
-  }
+  BandedSolver(std::move(matrix)).solve(rhs, columns);
 }
 
 }  // namespace bspline

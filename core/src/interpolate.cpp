@@ -4,6 +4,7 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "bspline/basis.hpp"
@@ -52,6 +53,19 @@ void validate(const Points& points, int degree, const Boundary& boundary) {
       }
     }
   }
+  if (boundary.kind == Boundary::Kind::periodic && degree % 2 == 0 && (count - 1) % 2 == 0) {
+    // sum (-1)^i N_i vanishes at every knot of a periodic spline of even degree over an even
+    // number of intervals: the system is singular whatever the spacing.
+    throw Error(ErrorKind::data, "periodic interpolation of even degree " + std::to_string(degree) +
+                                     " is singular when the number of intervals is even (here " +
+                                     std::to_string(count - 1) + "): use an odd degree, or add or remove a point");
+  }
+  const std::size_t free_orders = static_cast<std::size_t>(degree + 1) / 2;  // k for n = 2k - 1
+  if (boundary.kind == Boundary::Kind::natural && degree % 2 == 1 && count < free_orders) {
+    throw Error(ErrorKind::data, "natural end conditions of degree " + std::to_string(degree) + " need at least " +
+                                     std::to_string(free_orders) + " points, got " + std::to_string(count) +
+                                     " (fewer leave the spline undetermined)");
+  }
   for (const EndCondition& c : boundary.conditions) {
     for (double v : c.value) {
       if (!std::isfinite(v)) throw Error(ErrorKind::parameter, "an end condition value is not finite: " + format_number(v));
@@ -73,117 +87,193 @@ void validate(const Points& points, int degree, const Boundary& boundary) {
   }
 }
 
-// Derivative conditions at one end, as matrix rows: the derivatives of the basis at t_end.
-void add_condition_rows(CollocationSystem& system, const std::vector<EndCondition>& conditions,
-                        std::size_t first_row, std::size_t span, double t_end, int degree,
-                        std::size_t dimension) {
-  std::array<double, max_degree + 1> N;
-  const std::size_t first_column = span - static_cast<std::size_t>(degree);
-  std::size_t row = first_row;
-  for (const EndCondition& c : conditions) {
-    basis_functions(system.knots, degree, span, t_end, c.order, N);
-    for (int r = 0; r <= degree; ++r) {
-      if (N[static_cast<std::size_t>(r)] == 0.0) continue;  // structural zeros lie outside the band
-      const auto offset = static_cast<int>(static_cast<std::ptrdiff_t>(first_column + static_cast<std::size_t>(r)) -
-                                           static_cast<std::ptrdiff_t>(row));
-      system.matrix.at(row, offset) = N[static_cast<std::size_t>(r)];
-    }
-    for (std::size_t k = 0; k < dimension; ++k) system.rhs[row * dimension + k] = c.value[k];
-    ++row;
+// The problem after validation: the points, the degree, and the end conditions split by end.
+struct Problem {
+  Points points;
+  int degree;
+  bool periodic;
+  std::vector<EndCondition> left, right;
+
+  std::size_t intervals() const { return points.t.size() - 1; }
+  std::size_t size() const { return periodic ? intervals() : intervals() + static_cast<std::size_t>(degree); }
+};
+
+// One row of A c = d: the derivative `order` of the basis at t on knot span `span` (coefficients
+// span-n .. span) equals `target` (one value per dimension).
+struct Row {
+  std::size_t span;
+  double t;
+  int order;
+  const double* target;
+};
+
+// Visits the rows in system order: open systems the left conditions, the m + 1 points, the
+// right conditions (seed step 4); periodic systems the points t_0 .. t_{m-1} (t_m repeats t_0).
+template <typename Visit>
+void for_each_row(const Problem& problem, Visit&& visit) {
+  const std::size_t m = problem.intervals();
+  const auto n = static_cast<std::size_t>(problem.degree);
+  const std::size_t d = problem.points.dimension;
+  std::size_t row = 0;
+  for (const EndCondition& c : problem.left) visit(row++, Row{n, problem.points.t[0], c.order, c.value.data()});
+  const std::size_t point_rows = problem.periodic ? m : m + 1;
+  for (std::size_t i = 0; i < point_rows; ++i) {
+    visit(row++, Row{i < m ? i + n : m + n - 1, problem.points.t[i], 0, problem.points.values.data() + i * d});
   }
+  for (const EndCondition& c : problem.right) visit(row++, Row{m + n - 1, problem.points.t[m], c.order, c.value.data()});
 }
 
-CollocationSystem assemble_open(const Points& points, int degree, const std::vector<EndCondition>& conditions) {
-  const std::size_t m = points.t.size() - 1;
-  const auto n = static_cast<std::size_t>(degree);
-  const std::size_t d = points.dimension;
-  const auto split = std::find_if(conditions.begin(), conditions.end(),
-                                  [](const EndCondition& c) { return c.end == End::right; });
-  const std::vector<EndCondition> left(conditions.begin(), split);
-  const std::vector<EndCondition> right(split, conditions.end());
-  const std::size_t a = left.size();
+Problem make_problem(const Points& points, int degree, const Boundary& boundary) {
+  validate(points, degree, boundary);
+  Problem problem{points, degree, boundary.kind == Boundary::Kind::periodic, {}, {}};
+  for (EndCondition& c : resolve_conditions(boundary, degree, points.dimension)) {
+    (c.end == End::left ? problem.left : problem.right).push_back(std::move(c));
+  }
+  return problem;
+}
 
-  // Band widths from the rows' nonzero columns: point row a + i holds columns i .. i+n-1
-  // (N_{i+n} vanishes at its own first knot t_i); a left row of order k < n columns 0..n-1
-  // (order n: 0..n); a right row columns m..m+n-1 (order n: m-1..m+n-1).
-  int lower = static_cast<int>(a);
-  int upper = static_cast<int>(n) - 1 - static_cast<int>(a);
-  for (std::size_t r = 0; r < a; ++r) {
-    lower = std::max(lower, static_cast<int>(r));
-    upper = std::max(upper, static_cast<int>(left[r].order < degree ? n - 1 : n) - static_cast<int>(r));
-  }
-  for (std::size_t k = 0; k < right.size(); ++k) {
-    lower = std::max(lower, static_cast<int>(a + 1 + k) + (right[k].order < degree ? 0 : 1));
-  }
-  CollocationSystem system{make_knots(points.t, degree, false), BandedMatrix(m + n, lower, upper),
-                           std::vector<double>((m + n) * d), 0};
-  add_condition_rows(system, left, 0, n, points.t[0], degree, d);
-  std::array<double, max_degree + 1> N;
-  for (std::size_t i = 0; i <= m; ++i) {
-    const std::size_t row = a + i;
-    const std::size_t span = i < m ? i + n : m + n - 1;
-    basis_functions(system.knots, degree, span, points.t[i], 0, N);
-    // Columns span-n .. span; of these i .. i+n-1 are nonzero (offsets -a .. n-1-a).
-    const std::size_t skip = i < m ? 0 : 1;
-    for (std::size_t r = 0; r < n; ++r) {
-      system.matrix.at(row, static_cast<int>(r) - static_cast<int>(a)) = N[r + skip];
+// Periodic unknowns are shifted by s so that the band [N_i .. N_{i+n-1}] of row i is centred.
+int periodic_shift(int degree) { return (degree - 1) / 2; }
+
+CollocationSystem build_system(const Problem& problem) {
+  const int n = problem.degree;
+  const std::size_t d = problem.points.dimension;
+  const std::size_t a = problem.left.size();
+  int lower = 0;
+  int upper = 0;
+  if (problem.periodic) {
+    lower = periodic_shift(n);
+    upper = n - 1 - lower;
+  } else {
+    // Band widths from the rows' nonzero columns: point row a + i holds columns i .. i+n-1
+    // (N_{i+n} vanishes at its own first knot t_i); a left row of order k < n columns 0..n-1
+    // (order n: 0..n); a right row columns m..m+n-1 (order n: m-1..m+n-1).
+    lower = static_cast<int>(a);
+    upper = n - 1 - static_cast<int>(a);
+    for (std::size_t r = 0; r < a; ++r) {
+      lower = std::max(lower, static_cast<int>(r));
+      upper = std::max(upper, (problem.left[r].order < n ? n - 1 : n) - static_cast<int>(r));
     }
-    std::copy_n(points.values.data() + i * d, d, system.rhs.data() + row * d);
+    for (std::size_t k = 0; k < problem.right.size(); ++k) {
+      lower = std::max(lower, static_cast<int>(a + 1 + k) + (problem.right[k].order < n ? 0 : 1));
+    }
   }
-  add_condition_rows(system, right, a + m + 1, m + n - 1, points.t[m], degree, d);
+  const std::size_t size = problem.size();
+  CollocationSystem system{make_knots(problem.points.t, n, problem.periodic),
+                           BandedMatrix(size, lower, upper, problem.periodic), std::vector<double>(size * d),
+                           problem.periodic ? static_cast<std::size_t>(periodic_shift(n)) : 0};
+  std::array<double, max_degree + 1> N;
+  for_each_row(problem, [&](std::size_t row, const Row& r) {
+    basis_functions(system.knots, n, r.span, r.t, r.order, N);
+    const std::size_t first = r.span - static_cast<std::size_t>(n);
+    for (int k = 0; k <= n; ++k) {
+      const double value = N[static_cast<std::size_t>(k)];
+      if (value == 0.0) continue;  // the structural zeros are exact and lie outside the band
+      // Periodic: coefficient row + k is unknown (row + k - s) mod m; open: unknown first + k.
+      const int offset = problem.periodic
+                             ? k - periodic_shift(n)
+                             : static_cast<int>(static_cast<std::ptrdiff_t>(first + static_cast<std::size_t>(k)) -
+                                                static_cast<std::ptrdiff_t>(row));
+      system.matrix.at(row, offset) = value;
+    }
+    std::copy_n(r.target, d, system.rhs.data() + row * d);
+  });
   return system;
 }
 
-CollocationSystem assemble_periodic(const Points& points, int degree) {
-  const std::size_t m = points.t.size() - 1;
-  const auto n = static_cast<std::size_t>(degree);
-  const std::size_t d = points.dimension;
-  // Row i holds N_i .. N_{i+n-1} at t_i; shifting the unknowns by s centres that band.
-  const int s = (degree - 1) / 2;
-  CollocationSystem system{make_knots(points.t, degree, true), BandedMatrix(m, s, degree - 1 - s, true),
-                           std::vector<double>(m * d), static_cast<std::size_t>(s)};
-  std::array<double, max_degree + 1> N;
-  for (std::size_t i = 0; i < m; ++i) {
-    basis_functions(system.knots, degree, i + n, points.t[i], 0, N);
-    for (std::size_t r = 0; r < n; ++r) system.matrix.at(i, static_cast<int>(r) - s) = N[r];
-    std::copy_n(points.values.data() + i * d, d, system.rhs.data() + i * d);
+// The spline's coefficients c_0 .. c_{m+n-1} from the unknowns (periodic: unshifted, and the
+// last n repeating the first n).
+void unknowns_to_coefficients(const Problem& problem, std::span<const double> x, std::vector<double>& c) {
+  const std::size_t d = problem.points.dimension;
+  if (!problem.periodic) {
+    c.assign(x.begin(), x.end());
+    return;
   }
-  return system;
+  const std::size_t m = problem.intervals();
+  const auto n = static_cast<std::size_t>(problem.degree);
+  const auto s = static_cast<std::size_t>(periodic_shift(problem.degree));
+  c.resize((m + n) * d);
+  for (std::size_t q = 0; q < m; ++q) std::copy_n(x.data() + q * d, d, c.data() + (q + s) % m * d);
+  for (std::size_t k = 0; k < n; ++k) std::copy_n(c.data() + (m + k) % m * d, d, c.data() + (m + k) * d);
+}
+
+// d - A c for the spline with coefficients c, row by row (into `residual` when it is not
+// empty), and the worst relative miss: point rows against max |p|, condition rows against
+// their own magnitude. NaN if anything overflowed.
+double residual(const Problem& problem, std::span<const double> knots, std::span<const double> c,
+                std::span<double> residual) {
+  const int n = problem.degree;
+  const std::size_t d = problem.points.dimension;
+  double largest_p = std::numeric_limits<double>::min();
+  for (double v : problem.points.values) largest_p = std::max(largest_p, std::abs(v));
+  double worst = 0.0;
+  std::array<double, max_degree + 1> N;
+  for_each_row(problem, [&](std::size_t row, const Row& r) {
+    basis_functions(knots, n, r.span, r.t, r.order, N);
+    const double* cj = c.data() + (r.span - static_cast<std::size_t>(n)) * d;
+    for (std::size_t k = 0; k < d; ++k) {
+      double value = 0.0;
+      double magnitude = std::abs(r.target[k]);
+      for (std::size_t q = 0; q <= static_cast<std::size_t>(n); ++q) {
+        value += N[q] * cj[q * d + k];
+        magnitude += std::abs(N[q] * cj[q * d + k]);
+      }
+      const double miss = r.target[k] - value;
+      if (!residual.empty()) residual[row * d + k] = miss;
+      const double scale = r.order == 0 ? largest_p : std::max(magnitude, std::numeric_limits<double>::min());
+      const double relative = std::abs(miss) / scale;
+      worst = std::isnan(relative) || std::isnan(worst) ? std::numeric_limits<double>::quiet_NaN()
+                                                        : std::max(worst, relative);
+    }
+  });
+  return worst;
 }
 
 }  // namespace
 
 CollocationSystem assemble(const Points& points, int degree, const Boundary& boundary) {
-  validate(points, degree, boundary);
-  const std::vector<EndCondition> conditions = resolve_conditions(boundary, degree, points.dimension);
-  return boundary.kind == Boundary::Kind::periodic ? assemble_periodic(points, degree)
-                                                   : assemble_open(points, degree, conditions);
+  return build_system(make_problem(points, degree, boundary));
 }
 
 Spline interpolate(const Points& points, int degree, const Boundary& boundary) {
-  CollocationSystem system = assemble(points, degree, boundary);
+  // A miss above `refine` gets up to `max_refinements` steps of iterative refinement (while
+  // they help); one still above `fail` is an error: the system is too ill-conditioned for
+  // these points to be met.
+  constexpr int max_refinements = 3;
+  constexpr double refine = 1e-15;
+  constexpr double fail = 1e-10;
+  const Problem problem = make_problem(points, degree, boundary);
+  CollocationSystem system = build_system(problem);
   const std::size_t d = points.dimension;
-  const std::size_t size = system.matrix.size();
-  solve_banded(std::move(system.matrix), system.rhs, d);
-  for (std::size_t i = 0; i < system.rhs.size(); ++i) {
-    if (!std::isfinite(system.rhs[i])) {
-      throw Error(ErrorKind::numerical, "the interpolation system is too ill-conditioned: coefficient " +
-                                            std::to_string(i / d) + " came out " + format_number(system.rhs[i]));
-    }
-  }
+  const BandedSolver solver(std::move(system.matrix));
+  std::vector<double> x = std::move(system.rhs);
+  solver.solve(x, d);
   std::vector<double> coefficients;
-  if (boundary.kind == Boundary::Kind::periodic) {
-    const std::size_t m = size;
-    const auto n = static_cast<std::size_t>(degree);
-    coefficients.resize((m + n) * d);
-    for (std::size_t q = 0; q < m; ++q) {
-      std::copy_n(system.rhs.data() + q * d, d, coefficients.data() + (q + system.shift) % m * d);
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      std::copy_n(coefficients.data() + (m + k) % m * d, d, coefficients.data() + (m + k) * d);
-    }
-  } else {
-    coefficients = std::move(system.rhs);
+  unknowns_to_coefficients(problem, x, coefficients);
+  double miss = residual(problem, system.knots, coefficients, {});
+  std::vector<double> correction;
+  for (int step = 0; step < max_refinements && !(miss <= refine); ++step) {
+    correction.resize(x.size());
+    residual(problem, system.knots, coefficients, correction);
+    solver.solve(correction, d);
+    std::vector<double> refined = x;
+    for (std::size_t i = 0; i < x.size(); ++i) refined[i] += correction[i];
+    std::vector<double> refined_coefficients;
+    unknowns_to_coefficients(problem, refined, refined_coefficients);
+    const double refined_miss = residual(problem, system.knots, refined_coefficients, {});
+    if (!(refined_miss < miss) && !std::isnan(miss)) break;  // no longer improving
+    x = std::move(refined);
+    coefficients = std::move(refined_coefficients);
+    miss = refined_miss;
+  }
+  if (!(miss <= fail)) {
+    throw Error(ErrorKind::numerical,
+                std::isnan(miss) ? std::string("the interpolation system is too ill-conditioned: the coefficients overflow")
+                                 : "the interpolation system is too ill-conditioned for these points: the spline misses "
+                                   "them by " + format_number(miss) + " (relative) even after refinement" +
+                                       (degree % 2 == 0 ? "; even degrees interpolating at the knots are prone to this, "
+                                                          "an odd degree is not"
+                                                        : ""));
   }
   return Spline(degree, d, std::move(system.knots), std::move(coefficients), boundary);
 }

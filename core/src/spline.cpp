@@ -143,6 +143,7 @@ void Spline::evaluate(std::span<const double> t, std::span<double> out, int orde
         if (x < a) x += period;
       }
     }
+    if (x == b && periodic()) x = a;  // exact periodicity: the seam's knots carry rounding of + P
     const std::size_t j = find_span(knots_, degree_, x, hint);
     hint = j;
     basis_functions(knots_, degree_, j, x, order, N);

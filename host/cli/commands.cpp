@@ -9,6 +9,7 @@
 #include <iterator>
 #include <vector>
 
+#include "bspline/basis.hpp"
 #include "bspline/error.hpp"
 #include "bspline/interpolate.hpp"
 #include "io.hpp"
@@ -30,7 +31,7 @@ std::string read_text(const std::string& path) {
 
 Boundary boundary_for(const SplineSource& source, int degree) {
   if (source.boundary) return parse_boundary(*source.boundary);
-  if (degree % 2 == 0) {
+  if (degree % 2 == 0 && degree >= 1 && degree <= max_degree) {  // out of range: the core says so
     throw usage("--degree " + std::to_string(degree) +
                 ": even degrees must name their end conditions with --bc (natural needs an odd "
                 "degree), e.g. --bc \"L1=0\" or --bc periodic");

@@ -36,6 +36,7 @@ std::string_view dict_value(std::string_view header, std::string_view key, const
     ++end;
   } else {
     while (end < header.size() && header[end] != ',' && header[end] != '}') ++end;
+    while (end > at && header[end - 1] == ' ') --end;
   }
   return header.substr(at, end - at);
 }

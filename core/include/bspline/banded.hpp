@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -59,8 +60,27 @@ class BandedLU {
   std::vector<std::int16_t> row_exponent_;  // row i of A was multiplied by 2^-row_exponent_[i]
 };
 
-// Solves A x = rhs for every column of rhs (size() rows of `columns` values, row-major),
-// banded or cyclic, overwriting rhs. Throws Error(numerical) when A is (numerically) singular.
+// Factors a banded or cyclic matrix once and solves A x = b for any number of right-hand
+// sides. Throws Error(numerical) when A is singular to working precision.
+class BandedSolver {
+ public:
+  explicit BandedSolver(BandedMatrix&& matrix);
+  BandedSolver(BandedSolver&&) noexcept;
+  BandedSolver& operator=(BandedSolver&&) noexcept;
+  ~BandedSolver();
+
+  std::size_t size() const noexcept { return size_; }
+  // Overwrites rhs (size() rows of `columns` values, row-major) with the solution.
+  void solve(std::span<double> rhs, std::size_t columns) const;
+
+ private:
+  struct Cyclic;  // the bordered factors of a cyclic matrix
+  std::size_t size_;
+  std::unique_ptr<BandedLU> band_;  // a plain matrix, or A11 of a cyclic one
+  std::unique_ptr<Cyclic> cyclic_;
+};
+
+// Factors and solves once: A x = rhs, overwriting rhs.
 void solve_banded(BandedMatrix&& matrix, std::span<double> rhs, std::size_t columns);
 
 }  // namespace bspline

@@ -50,7 +50,7 @@ class Spline {
   }
 
   // Writes d^order f / dt^order at every t into out (t.size() rows of dimension() values,
-  // row-major). Orders above the degree give 0. Any order of t; sorted t costs O(1) per sample.
+  // row-major). Orders above the degree give 0. A periodic spline at t_m takes its value at t_0. Any order of t; sorted t costs O(1) per sample.
   // Throws Error(parameter) for order < 0, a wrong out size, or periodic extrapolation of an
   // open spline; Error(domain) under Extrapolation::error if some t is outside the domain or
   // NaN (nothing is written then).

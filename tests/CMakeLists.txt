@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One file per concept of the core and the CLI; one executable so the build stays small.
+add_executable(bspline_tests
+  test_knots.cpp
+  test_span.cpp
+  test_basis.cpp
+  test_banded.cpp
+  test_boundary.cpp
+  test_interpolate.cpp
+  test_spline.cpp
+  test_io.cpp
+  test_cli.cpp)
+target_link_libraries(bspline_tests PRIVATE bspline::core bspline_cli_lib GTest::gtest_main bspline::warnings)
+target_compile_definitions(bspline_tests PRIVATE BSPLINE_EXE="$<TARGET_FILE:bspline>")
+add_dependencies(bspline_tests bspline)
+gtest_discover_tests(bspline_tests DISCOVERY_TIMEOUT 60)

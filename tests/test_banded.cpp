@@ -1,0 +1,133 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "bspline/banded.hpp"
+#include "bspline/error.hpp"
+#include "oracles.hpp"
+
+using namespace bspline;
+
+namespace {
+
+BandedMatrix random_band(std::size_t n, int lower, int upper, bool cyclic, unsigned seed) {
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  BandedMatrix a(n, lower, upper, cyclic);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int o = -lower; o <= upper; ++o) {
+      const auto c = static_cast<std::ptrdiff_t>(i) + o;
+      if (!cyclic && (c < 0 || c >= static_cast<std::ptrdiff_t>(n))) continue;
+      a.at(i, o) = value(random);
+    }
+  }
+  return a;
+}
+
+void expect_solves_like_dense(BandedMatrix a, std::size_t columns, double tolerance) {
+  const std::size_t n = a.size();
+  const std::vector<double> dense = a.to_dense();
+  const std::vector<double> b = oracle::random_values(n * columns, 5);
+  const std::vector<double> reference = oracle::dense_solve(dense, b, n, columns);
+  std::vector<double> x = b;
+  solve_banded(std::move(a), x, columns);
+  for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], reference[i], tolerance * (1 + std::abs(reference[i]))) << i;
+}
+
+}  // namespace
+
+TEST(Banded, RandomBandsMatchDenseElimination) {
+  for (int lower : {0, 1, 2, 4}) {
+    for (int upper : {0, 1, 3}) {
+      for (std::size_t n : {1u, 2u, 5u, 40u}) {
+        // Random triangular-ish bands are exponentially ill-conditioned; a diagonal weight of 1
+        // keeps them well-posed while pivoting still swaps rows.
+        BandedMatrix a = random_band(n, lower, upper, false, static_cast<unsigned>(n * 31 + lower * 7 + upper));
+        for (std::size_t i = 0; i < n; ++i) a.at(i, 0) += 1.0;
+        expect_solves_like_dense(std::move(a), 3, 1e-11);
+      }
+    }
+  }
+}
+
+TEST(Banded, PivotsWhereTheDiagonalVanishes) {
+  // A zero diagonal needs a row swap: [0 1; 1 1] x = [1; 2] -> x = [1, 1].
+  BandedMatrix a(2, 1, 1);
+  a.at(0, 0) = 0.0;
+  a.at(0, 1) = 1.0;
+  a.at(1, -1) = 1.0;
+  a.at(1, 0) = 1.0;
+  std::vector<double> b = {1.0, 2.0};
+  solve_banded(std::move(a), b, 1);
+  EXPECT_DOUBLE_EQ(b[0], 1.0);
+  EXPECT_DOUBLE_EQ(b[1], 1.0);
+}
+
+TEST(Banded, SingularIsAnError) {
+  // [1 1 0; 1 1 0; 0 1 1]: rows 0 and 1 are equal.
+  BandedMatrix a(3, 1, 1);
+  a.at(0, 0) = 1.0;
+  a.at(0, 1) = 1.0;
+  a.at(1, -1) = 1.0;
+  a.at(1, 0) = 1.0;
+  a.at(2, -1) = 1.0;
+  a.at(2, 0) = 1.0;
+  std::vector<double> b(3, 1.0);
+  try {
+    solve_banded(std::move(a), b, 1);
+    FAIL() << "expected a singular error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::numerical);
+    EXPECT_NE(std::string(e.what()).find("singular"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Banded, RowScaleDoesNotMatter) {
+  // Rows of very different magnitude (derivative rows of close knots) solve as well.
+  BandedMatrix a(3, 1, 1);
+  a.at(0, 0) = 1e20;
+  a.at(0, 1) = -2e20;
+  a.at(1, -1) = 1e-20;
+  a.at(1, 0) = 4e-20;
+  a.at(1, 1) = 1e-20;
+  a.at(2, -1) = 1.0;
+  a.at(2, 0) = 3.0;
+  std::vector<double> b = {-1e20, 7e-20, 7.0};  // x = [1, 1, 2]
+  solve_banded(std::move(a), b, 1);
+  EXPECT_NEAR(b[0], 1.0, 1e-15);
+  EXPECT_NEAR(b[1], 1.0, 1e-15);
+  EXPECT_NEAR(b[2], 2.0, 1e-15);
+}
+
+TEST(Banded, CyclicBandsMatchDenseElimination) {
+  for (int lower : {0, 1, 2, 3}) {
+    for (int upper : {0, 1, 2, 4}) {
+      for (std::size_t n : {1u, 3u, 7u, 20u, 200u}) {
+        BandedMatrix a = random_band(n, lower, upper, true, static_cast<unsigned>(n * 13 + lower * 5 + upper));
+        // Diagonal weight keeps the random cyclic matrices comfortably nonsingular.
+        for (std::size_t i = 0; i < n; ++i) a.at(i, 0) += 4.0;
+        expect_solves_like_dense(std::move(a), 2, 1e-10);
+      }
+    }
+  }
+}
+
+TEST(Banded, CyclicSingularIsAnError) {
+  // The periodic quadratic at uniform knots with an even number of intervals: rows [1/2 1/2].
+  BandedMatrix a(8, 0, 1, true);
+  for (std::size_t i = 0; i < 8; ++i) {
+    a.at(i, 0) = 0.5;
+    a.at(i, 1) = 0.5;
+  }
+  std::vector<double> b(8, 1.0);
+  EXPECT_THROW(solve_banded(std::move(a), b, 1), Error);
+}
+
+TEST(Banded, DenseViewAddsAliasedCyclicOffsets) {
+  BandedMatrix a(2, 1, 1, true);  // offsets -1 and +1 both reach the other column
+  a.at(0, -1) = 1.0;
+  a.at(0, 0) = 2.0;
+  a.at(0, 1) = 3.0;
+  EXPECT_EQ(a.entry(0, 0), 2.0);
+  EXPECT_EQ(a.entry(0, 1), 4.0);
+}

@@ -1,0 +1,227 @@
+// The `bspline` executable end to end: outputs, exit codes (1 bad input, 2 bad usage),
+// one-line messages, and no output file left by a failed run.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#ifndef BSPLINE_EXE
+#error "BSPLINE_EXE must name the bspline executable"
+#endif
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("bspline_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    write("seed.csv", "t,p\n0,1\n2,2\n4,2.5\n6,1.5\n8,0.5\n10,0.25\n12,0\n");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  void write(const std::string& name, const std::string& content) const { std::ofstream(path(name), std::ios::binary) << content; }
+  std::string read(const std::string& name) const {
+    std::ifstream in(path(name), std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  Result run(const std::string& arguments) const {
+    const std::string command = "cd '" + dir_.string() + "' && '" BSPLINE_EXE "' " + arguments + " >out.txt 2>err.txt";
+    const int status = std::system(command.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read("out.txt"), read("err.txt")};
+  }
+  // Only out.txt, err.txt and the given inputs remain: no output, no temporary file.
+  void expect_no_files_but(std::initializer_list<std::string> keep) const {
+    for (const auto& entry : fs::directory_iterator(dir_)) {
+      const std::string name = entry.path().filename().string();
+      if (name == "out.txt" || name == "err.txt") continue;
+      EXPECT_TRUE(std::find(keep.begin(), keep.end(), name) != keep.end()) << "left behind: " << name;
+    }
+  }
+  void expect_failure(const std::string& arguments, int code, const std::string& message) const {
+    const Result r = run(arguments);
+    EXPECT_EQ(r.code, code) << arguments << "\n" << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << arguments << "\nstderr: " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+  }
+
+  fs::path dir_;
+};
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream s(text);
+  for (std::string line; std::getline(s, line);) lines.push_back(line);
+  return lines;
+}
+
+}  // namespace
+
+TEST_F(Cli, Demo) {
+  const Result r = run("demo");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("knots, n = 3: -6 -4 -2 0 2 4 6 8 10 12 14 16 18"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("knots, n = 1: -2 0 2 4 6 8 10 12 14"), std::string::npos);
+  EXPECT_NE(r.out.find("d: 0 1 2 2.5 1.5 0.5 0.25 0 0"), std::string::npos);
+  EXPECT_NE(r.out.find("f(7) = 0.9117788461538461"), std::string::npos);
+  EXPECT_NE(r.out.find("0.2500  -0.5000   0.2500"), std::string::npos);
+}
+
+TEST_F(Cli, SampleCsvOnStdout) {
+  const Result r = run("sample seed.csv --count 7");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 8u);
+  EXPECT_EQ(lines[0], "# t,v1");
+  EXPECT_EQ(lines[1].substr(0, 2), "0,");
+  EXPECT_EQ(lines[2], "2,2");
+  EXPECT_EQ(lines[7].substr(0, 3), "12,");
+  const Result at = run("sample seed.csv --at at.txt");
+  EXPECT_EQ(at.code, 1);  // no such file
+  write("at.txt", "7\n13\n-1\n");
+  const Result sampled = run("sample seed.csv --at at.txt");
+  ASSERT_EQ(sampled.code, 0) << sampled.err;
+  EXPECT_EQ(lines_of(sampled.out)[1], "7,0.91177884615384619");
+}
+
+TEST_F(Cli, FitThenSampleTheSplineFile) {
+  ASSERT_EQ(run("fit seed.csv -o s.json").code, 0);
+  const std::string json = read("s.json");
+  EXPECT_EQ(json.rfind("{\"degree\":3,\"dimension\":1,\"domain\":[0,12],\"boundary\":\"natural\",\"periodic\":false,", 0), 0u) << json;
+  const Result direct = run("sample seed.csv --count 101 --derivative 1");
+  const Result via_file = run("sample --spline s.json --count 101 --derivative 1");
+  ASSERT_EQ(via_file.code, 0) << via_file.err;
+  EXPECT_EQ(direct.out, via_file.out);
+  EXPECT_EQ(run("fit seed.csv").out, json);  // stdout without -o
+}
+
+TEST_F(Cli, BinaryOutputs) {
+  write("curve.txt", "0 0 0\n1 1 0\n2 1 1\n3 0 1\n");
+  ASSERT_EQ(run("sample curve.txt --count 1000 -o out.f32").code, 0);
+  ASSERT_EQ(run("sample curve.txt --count 1000 -o out.f64").code, 0);
+  ASSERT_EQ(run("sample curve.txt --count 1000 -o out.npy").code, 0);
+  ASSERT_EQ(run("sample curve.txt --count 1000 -o out.csv").code, 0);
+  EXPECT_EQ(fs::file_size(path("out.f32")), 1000u * 2 * 4);
+  EXPECT_EQ(fs::file_size(path("out.f64")), 1000u * 2 * 8);
+  const std::string npy = read("out.npy");
+  EXPECT_EQ(npy.substr(1, 5), "NUMPY");
+  EXPECT_NE(npy.find("'shape': (1000, 3)"), std::string::npos);
+  const std::string f64 = read("out.f64");
+  const std::string f32 = read("out.f32");
+  const std::vector<std::string> csv = lines_of(read("out.csv"));
+  ASSERT_EQ(csv.size(), 1001u);
+  EXPECT_EQ(csv[0], "# t,v1,v2");
+  for (std::size_t i : {0u, 1u, 500u, 999u}) {
+    double x, y;
+    float xf;
+    std::memcpy(&x, f64.data() + i * 16, 8);
+    std::memcpy(&y, f64.data() + i * 16 + 8, 8);
+    std::memcpy(&xf, f32.data() + i * 8, 4);
+    EXPECT_EQ(xf, static_cast<float>(x));
+    double t_csv, x_csv, y_csv;
+    ASSERT_EQ(std::sscanf(csv[i + 1].c_str(), "%lf,%lf,%lf", &t_csv, &x_csv, &y_csv), 3);
+    EXPECT_EQ(x_csv, x);  // 17 digits read back exactly
+    EXPECT_EQ(y_csv, y);
+    double t_npy;
+    std::memcpy(&t_npy, npy.data() + 128 + i * 24, 8);
+    EXPECT_EQ(t_npy, t_csv);
+  }
+}
+
+TEST_F(Cli, UniformSamplesFollowLinspace) {
+  const Result r = run("sample seed.csv --count 4 --range -1:1 --derivative 4");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[1], "-1,0");
+  EXPECT_EQ(lines[2], "-0.33333333333333337,0");  // 1 * (2/3) + -1, as numpy.linspace
+  EXPECT_EQ(lines[4], "1,0");
+}
+
+TEST_F(Cli, BadUsageExitsTwo) {
+  expect_failure("", 2, "subcommand");
+  expect_failure("sample seed.csv", 2, "exactly one of --count K or --at FILE");
+  expect_failure("sample seed.csv --count 10 --at a.txt", 2, "exactly one of");
+  expect_failure("sample seed.csv --count 0", 2, "--count 0");
+  expect_failure("sample seed.csv --count 2.5", 2, "--count 2.5");
+  expect_failure("sample seed.csv --count 5 --range 1", 2, "--range 1: expected A:B");
+  expect_failure("sample seed.csv --count 5 --degree 16", 2, "degree 16 is out of range 1..15");
+  expect_failure("sample seed.csv --count 5 --degree abc", 2, "--degree");
+  expect_failure("sample seed.csv --count 5 --degree 2", 2, "even degrees must name");
+  expect_failure("sample seed.csv --count 5 --bc 'L1=0'", 2, "exactly 2 end conditions");
+  expect_failure("sample seed.csv --count 5 --bc 'Q1=0 R1=0'", 2, "'Q1=0'");
+  expect_failure("sample seed.csv --count 5 --extrapolate wrap", 2, "unknown extrapolation mode 'wrap'");
+  expect_failure("sample seed.csv --count 5 --extrapolate periodic", 2, "periodic spline");
+  expect_failure("sample seed.csv --count 5 --derivative -1", 2, "--derivative -1");
+  expect_failure("sample seed.csv --count 5 --device gpu", 2, "--device gpu");
+  expect_failure("sample seed.csv --count 5 -o out.xyz", 2, "unknown output format '.xyz'");
+  expect_failure("sample --count 5", 2, "no input");
+  expect_failure("fit seed.csv --bogus", 2, "--bogus");
+  expect_no_files_but({"seed.csv"});
+}
+
+TEST_F(Cli, BadInputExitsOneAndWritesNothing) {
+  write("dup.csv", "0,1\n1,2\n1,3\n");
+  expect_failure("sample dup.csv --count 5 -o out.f32", 1, "dup.csv:3: t[2] = 1 is not greater than t[1] = 1");
+  write("nan.csv", "0,1\n1,nan\n2,3\n");
+  expect_failure("fit nan.csv -o s.json", 1, "nan.csv:2: p[1] = nan is not finite");
+  write("word.csv", "0,1\n1,x\n");
+  expect_failure("fit word.csv -o s.json", 1, "word.csv:2: field 2 'x' is not a number");
+  write("one.csv", "0,1\n");
+  expect_failure("fit one.csv -o s.json", 1, "at least 2 points");
+  expect_failure("sample seed.csv --count 5 --bc periodic -o out.csv", 1, "periodic interpolation needs p[6] = p[0]");
+  expect_failure("sample seed.csv --count 5 --range 0:13 --extrapolate error -o out.csv", 1, "t = 13 is outside the domain [0, 12]");
+  write("at.txt", "1\nfoo\n");
+  expect_failure("sample seed.csv --at at.txt -o out.csv", 1, "at.txt:2: 'foo' is not a number");
+  write("bad.json", "{\"degree\": 3");
+  expect_failure("sample --spline bad.json --count 5 -o out.csv", 1, "bad.json: parse error");
+  expect_failure("fit missing.csv -o s.json", 1, "missing.csv: cannot open");
+  write("wide.csv", "0,1\n1,2,3\n");
+  expect_failure("fit wide.csv -o s.json", 1, "wide.csv:2: expected 2 fields");
+  expect_failure("sample seed.csv --count 5 -o nodir/out.csv", 1, "nodir/out.csv: cannot create");
+  expect_no_files_but({"seed.csv", "dup.csv", "nan.csv", "word.csv", "one.csv", "at.txt", "bad.json", "wide.csv"});
+}
+
+TEST_F(Cli, FailureKeepsAnExistingOutputUntouched) {
+  write("out.csv", "precious");
+  write("dup.csv", "0,1\n0,2\n");
+  EXPECT_EQ(run("sample dup.csv --count 5 -o out.csv").code, 1);
+  EXPECT_EQ(read("out.csv"), "precious");
+}
+
+TEST_F(Cli, RefusesAnOutputLargerThanTheDisk) {
+  expect_failure("sample seed.csv --count 1e15 -o big.f32", 1, "big.f32: the output needs 4e+15 bytes");
+  expect_no_files_but({"seed.csv"});
+}
+
+TEST_F(Cli, NpyInputAndPeriodicDefaultWrap) {
+  // A closed 2-D curve as .npy: rows (t, x, y).
+  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (5, 3), }";
+  header.append(64 - (10 + header.size() + 1) % 64, ' ');
+  header += '\n';
+  std::string bytes = std::string("\x93NUMPY\x01\x00", 8) + static_cast<char>(header.size()) + '\0' + header;
+  const double rows[15] = {0, 1, 0, 1, 0, 1, 2, -1, 0, 3, 0, -1, 4, 1, 0};
+  bytes.append(reinterpret_cast<const char*>(rows), sizeof rows);
+  write("circle.npy", bytes);
+  const Result r = run("sample circle.npy --bc periodic --count 3 --range 1:9");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[1], "1,0,1");
+  EXPECT_EQ(lines[3], "9,0,1");  // t = 9 wraps to t = 1
+}
