@@ -6,7 +6,8 @@ add_library(bspline_core
   src/error.cpp
   src/interpolate.cpp
   src/knots.cpp
-  src/spline.cpp)
+  src/spline.cpp
+  src/memory.cpp)
 add_library(bspline::core ALIAS bspline_core)
 set_target_properties(bspline_core PROPERTIES EXPORT_NAME core OUTPUT_NAME bspline_core)
 target_include_directories(bspline_core PUBLIC

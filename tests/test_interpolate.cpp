@@ -62,7 +62,8 @@ std::string error_of(auto&& call, ErrorKind kind) {
 
 TEST(Interpolate, SeedSystem) {
   const CollocationSystem system = assemble(points_of(oracle::seed_t, oracle::seed_p), 3, Boundary::natural());
-  EXPECT_EQ(system.knots, (std::vector<double>{-6, -4, -2, 0, 2, 4, 6, 8, 10, 12, 14, 16, 18}));
+  EXPECT_EQ(std::vector<double>(system.knots.begin(), system.knots.end()),
+            (std::vector<double>{-6, -4, -2, 0, 2, 4, 6, 8, 10, 12, 14, 16, 18}));
   ASSERT_EQ(system.matrix.size(), 9u);
   std::vector<double> expected(81, 0.0);
   expected[0] = 0.25, expected[1] = -0.5, expected[2] = 0.25;
@@ -74,7 +75,7 @@ TEST(Interpolate, SeedSystem) {
   expected[8 * 9 + 6] = 0.25, expected[8 * 9 + 7] = -0.5, expected[8 * 9 + 8] = 0.25;
   const std::vector<double> a = system.matrix.to_dense();
   for (std::size_t k = 0; k < 81; ++k) EXPECT_NEAR(a[k], expected[k], 1e-16) << "A(" << k / 9 << "," << k % 9 << ")";
-  EXPECT_EQ(system.rhs, (std::vector<double>{0, 1, 2, 2.5, 1.5, 0.5, 0.25, 0, 0}));
+  EXPECT_EQ(std::vector<double>(system.rhs.begin(), system.rhs.end()), (std::vector<double>{0, 1, 2, 2.5, 1.5, 0.5, 0.25, 0, 0}));
 }
 
 TEST(Interpolate, SeedCoefficientsAndValue) {
@@ -101,7 +102,7 @@ TEST(Interpolate, BandedSolutionEqualsDenseSolveOfTheSameSystem) {
       if (kind == 2 && degree % 2 == 0) continue;  // even periodic: see PeriodicEvenDegree
       CollocationSystem system = assemble(points_of(t, p, d), degree, b);
       const std::size_t size = system.matrix.size();
-      const std::vector<double> reference = oracle::dense_solve(system.matrix.to_dense(), system.rhs, size, d);
+      const std::vector<double> reference = oracle::dense_solve(system.matrix.to_dense(), std::vector<double>(system.rhs.begin(), system.rhs.end()), size, d);
       const Spline s = interpolate(points_of(t, p, d), degree, b);
       for (std::size_t q = 0; q < size; ++q) {
         const std::size_t j = (q + system.shift) % size;  // unknown q is coefficient j

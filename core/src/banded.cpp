@@ -1,6 +1,7 @@
 #include "bspline/banded.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -18,19 +19,8 @@ BandedMatrix::BandedMatrix(std::size_t size, int lower, int upper, bool cyclic)
       upper_(upper),
       cyclic_(cyclic),
       width_(static_cast<std::size_t>(2 * lower + upper + 1)),
-      data_(size * width_, 0.0) {
+      data_(size * width_) {
   assert(lower >= 0 && upper >= 0 && lower <= 255);
-}
-
-double& BandedMatrix::at(std::size_t row, int offset) {
-  assert(row < size_ && offset >= -lower_ && offset <= upper_);
-  assert(cyclic_ || (static_cast<std::ptrdiff_t>(row) + offset >= 0 &&
-                     static_cast<std::size_t>(static_cast<std::ptrdiff_t>(row) + offset) < size_));
-  return data_[row * width_ + static_cast<std::size_t>(offset + lower_)];
-}
-
-double BandedMatrix::at(std::size_t row, int offset) const {
-  return const_cast<BandedMatrix*>(this)->at(row, offset);
 }
 
 double BandedMatrix::entry(std::size_t row, std::size_t column) const {
@@ -57,18 +47,66 @@ std::vector<double> BandedMatrix::to_dense() const {
   return dense;
 }
 
+namespace {
+
+// 2^e, exactly, for the exponents of row equilibration.
+double power_of_two(int e) {
+  if (e > -1022 && e < 1023) return std::bit_cast<double>(static_cast<std::uint64_t>(e + 1023) << 52);
+  return std::ldexp(1.0, e);
+}
+
+// e with x = f 2^e, f in [0.5, 1) (std::frexp's exponent); 0 for 0.
+int binary_exponent(double x) {
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  const int biased = static_cast<int>((bits >> 52) & 0x7ff);
+  if (biased != 0 && biased != 0x7ff) return biased - 1022;
+  int e = 0;
+  std::frexp(x, &e);
+  return e;
+}
+
+// Forward and back substitution with the factors; FixedColumns > 0 lets the compiler unroll
+// the common one-column case.
+template <std::size_t FixedColumns>
+void substitute(const double* data, std::size_t n, std::size_t kl, std::size_t ku, std::size_t w,
+                const std::uint8_t* pivot, const double* inverse_pivot, double* b, std::size_t runtime_columns) {
+  const std::size_t columns = FixedColumns > 0 ? FixedColumns : runtime_columns;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t p = k + pivot[k];
+    if (p != k) std::swap_ranges(b + k * columns, b + (k + 1) * columns, b + p * columns);
+    const std::size_t below = std::min(kl, n - 1 - k);
+    const double* bk = b + k * columns;
+    for (std::size_t i = 1; i <= below; ++i) {
+      const double l = data[(k + i) * w + kl - i];  // L(k + i, k)
+      double* br = b + (k + i) * columns;
+      for (std::size_t j = 0; j < columns; ++j) br[j] -= l * bk[j];
+    }
+  }
+  // Back substitution sums the far terms first and x_{k+1} last: only that last step lies on
+  // the row-to-row dependency chain, which is what bounds the speed here.
+  for (std::size_t k = n; k-- > 0;) {
+    const double* u = data + k * w + kl;  // u[o] = U(k, k + o)
+    const std::size_t right = std::min(kl + ku, n - 1 - k);
+    double* bk = b + k * columns;
+    for (std::size_t j = 0; j < columns; ++j) {
+      double sum = bk[j];
+      for (std::size_t o = right; o >= 2; --o) sum -= u[o] * b[(k + o) * columns + j];
+      if (right >= 1) sum -= u[1] * b[(k + 1) * columns + j];
+      bk[j] = sum * inverse_pivot[k];
+    }
+  }
+}
+
+}  // namespace
+
 BandedLU::BandedLU(BandedMatrix&& matrix)
-    : a_(std::move(matrix)), pivot_(a_.size_), row_exponent_(a_.size_) {
+    : a_(std::move(matrix)), pivot_(a_.size_), row_exponent_(a_.size_), inverse_pivot_(a_.size_) {
   assert(!a_.cyclic_);
   const std::size_t n = a_.size_;
   const auto kl = static_cast<std::size_t>(a_.lower_);
   const auto ku = static_cast<std::size_t>(a_.upper_);
   const std::size_t w = a_.width_;
   double* data = a_.data_.data();
-  // (row, column) -> storage; valid for row - kl <= column <= row + kl + ku.
-  auto ref = [&](std::size_t row, std::size_t column) -> double& {
-    return data[row * w + column + kl - row];
-  };
   // Row equilibration by powers of two (exact, so it changes no digit of the result, only
   // which rows pivoting prefers and what counts as negligible): each row's largest entry
   // lands in [0.5, 1). Derivative rows of close knots are large without it.
@@ -76,37 +114,43 @@ BandedLU::BandedLU(BandedMatrix&& matrix)
     double* row = data + i * w;
     double largest = 0.0;
     for (std::size_t k = 0; k < w; ++k) largest = std::max(largest, std::abs(row[k]));
-    int exponent = 0;
-    std::frexp(largest, &exponent);
+    const int exponent = binary_exponent(largest);
     row_exponent_[i] = static_cast<std::int16_t>(exponent);
     if (exponent == 0) continue;
-    const double factor = std::ldexp(1.0, -exponent);
+    const double factor = power_of_two(-exponent);
     for (std::size_t k = 0; k < w; ++k) row[k] *= factor;
   }
   const double negligible = singular_threshold(1.0, kl + ku + 1);
 
+  // Row r's slot for column c is data[r * w + kl + (c - r)]: u(k)[o] = A(k, k + o) and
+  // A(k + i, k) = data[(k + i) * w + kl - i].
   for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t last_row = std::min(n - 1, k + kl);
-    const std::size_t last_column = std::min(n - 1, k + kl + ku);
-    std::size_t p = k;
-    double best = std::abs(ref(k, k));
-    for (std::size_t r = k + 1; r <= last_row; ++r) {
-      if (std::abs(ref(r, k)) > best) {
-        best = std::abs(ref(r, k));
-        p = r;
+    const std::size_t below = std::min(kl, n - 1 - k);
+    const std::size_t right = std::min(kl + ku, n - 1 - k);
+    std::size_t p = 0;
+    double best = std::abs(data[k * w + kl]);
+    for (std::size_t i = 1; i <= below; ++i) {
+      const double candidate = std::abs(data[(k + i) * w + kl - i]);
+      if (candidate > best) {
+        best = candidate;
+        p = i;
       }
     }
     if (!(best > negligible)) throw singular_error(k, n);
-    pivot_[k] = static_cast<std::uint8_t>(p - k);
-    if (p != k) {
-      for (std::size_t c = k; c <= last_column; ++c) std::swap(ref(k, c), ref(p, c));
+    pivot_[k] = static_cast<std::uint8_t>(p);
+    double* u = data + k * w + kl;
+    if (p != 0) {
+      double* other = data + (k + p) * w + kl - p;  // other[o] = A(k + p, k + o)
+      for (std::size_t o = 0; o <= right; ++o) std::swap(u[o], other[o]);
     }
-    const double inverse = 1.0 / ref(k, k);
-    for (std::size_t r = k + 1; r <= last_row; ++r) {
-      const double l = ref(r, k) * inverse;
-      ref(r, k) = l;
+    const double inverse = 1.0 / u[0];
+    inverse_pivot_[k] = inverse;
+    for (std::size_t i = 1; i <= below; ++i) {
+      double* row = data + (k + i) * w + kl - i;  // row[o] = A(k + i, k + o)
+      const double l = row[0] * inverse;
+      row[0] = l;
       if (l == 0.0) continue;
-      for (std::size_t c = k + 1; c <= last_column; ++c) ref(r, c) -= l * ref(k, c);
+      for (std::size_t o = 1; o <= right; ++o) row[o] -= l * u[o];
     }
   }
 }
@@ -114,36 +158,57 @@ BandedLU::BandedLU(BandedMatrix&& matrix)
 void BandedLU::solve(std::span<double> rhs, std::size_t columns) const {
   const std::size_t n = a_.size_;
   assert(rhs.size() == n * columns);
+  double* b = rhs.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (row_exponent_[i] == 0) continue;
+    const double factor = power_of_two(-row_exponent_[i]);
+    for (std::size_t j = 0; j < columns; ++j) b[i * columns + j] *= factor;
+  }
+  const auto kl = static_cast<std::size_t>(a_.lower_);
+  const auto ku = static_cast<std::size_t>(a_.upper_);
+  if (columns == 1) {
+    substitute<1>(a_.data_.data(), n, kl, ku, a_.width_, pivot_.data(), inverse_pivot_.data(), b, 1);
+  } else {
+    substitute<0>(a_.data_.data(), n, kl, ku, a_.width_, pivot_.data(), inverse_pivot_.data(), b, columns);
+  }
+}
+
+void BandedLU::residual_bound(std::span<const double> x, std::size_t columns, std::span<double> bound) const {
+  const std::size_t n = a_.size_;
+  assert(x.size() == n * columns && bound.size() == n * columns);
   const auto kl = static_cast<std::size_t>(a_.lower_);
   const auto ku = static_cast<std::size_t>(a_.upper_);
   const std::size_t w = a_.width_;
   const double* data = a_.data_.data();
-  auto entry = [&](std::size_t row, std::size_t column) {
-    return data[row * w + column + kl - row];
-  };
-  double* b = rhs.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (row_exponent_[i] == 0) continue;
-    const double factor = std::ldexp(1.0, -row_exponent_[i]);
-    for (std::size_t j = 0; j < columns; ++j) b[i * columns + j] *= factor;
-  }
+  auto entry = [&](std::size_t row, std::size_t column) { return data[row * w + column + kl - row]; };
+  double* z = bound.data();
+  // z = |U| |x|
   for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t p = k + pivot_[k];
-    if (p != k) std::swap_ranges(b + k * columns, b + (k + 1) * columns, b + p * columns);
+    const std::size_t last_column = std::min(n - 1, k + kl + ku);
+    for (std::size_t j = 0; j < columns; ++j) {
+      double sum = 0.0;
+      for (std::size_t c = k; c <= last_column; ++c) sum += std::abs(entry(k, c)) * std::abs(x[c * columns + j]);
+      z[k * columns + j] = sum;
+    }
+  }
+  // z = |L| z with L in elimination form: undo the steps from the last, each as |L_k^-1|
+  // then its row swap, which leaves z in the original row order.
+  for (std::size_t k = n; k-- > 0;) {
     const std::size_t last_row = std::min(n - 1, k + kl);
     for (std::size_t r = k + 1; r <= last_row; ++r) {
-      const double l = entry(r, k);
-      for (std::size_t j = 0; j < columns; ++j) b[r * columns + j] -= l * b[k * columns + j];
+      const double l = std::abs(entry(r, k));
+      for (std::size_t j = 0; j < columns; ++j) z[r * columns + j] += l * z[k * columns + j];
     }
+    const std::size_t p = k + pivot_[k];
+    if (p != k) std::swap_ranges(z + k * columns, z + (k + 1) * columns, z + p * columns);
   }
-  for (std::size_t k = n; k-- > 0;) {
-    const std::size_t last_column = std::min(n - 1, k + kl + ku);
-    for (std::size_t c = k + 1; c <= last_column; ++c) {
-      const double u = entry(k, c);
-      for (std::size_t j = 0; j < columns; ++j) b[k * columns + j] -= u * b[c * columns + j];
-    }
-    const double inverse = 1.0 / entry(k, k);
-    for (std::size_t j = 0; j < columns; ++j) b[k * columns + j] *= inverse;
+  // gamma_k = k u / (1 - k u) with k the longest inner product (band + fill) times three.
+  const double u = std::numeric_limits<double>::epsilon() / 2;
+  const double k_terms = 3.0 * static_cast<double>(w);
+  const double gamma = k_terms * u / (1.0 - k_terms * u);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double factor = gamma * power_of_two(row_exponent_[i]);  // back to the unscaled row
+    for (std::size_t j = 0; j < columns; ++j) z[i * columns + j] *= factor;
   }
 }
 

@@ -167,6 +167,12 @@ void BandedSolver::solve(std::span<double> rhs, std::size_t columns) const {
   }
 }
 
+bool BandedSolver::residual_bound(std::span<const double> x, std::size_t columns, std::span<double> bound) const {
+  if (cyclic_) return false;
+  band_->residual_bound(x, columns, bound);
+  return true;
+}
+
 void solve_banded(BandedMatrix&& matrix, std::span<double> rhs, std::size_t columns) {
   BandedSolver(std::move(matrix)).solve(rhs, columns);
 }

@@ -110,14 +110,15 @@ struct Row {
 // Visits the rows in system order: open systems the left conditions, the m + 1 points, the
 // right conditions (seed step 4); periodic systems the points t_0 .. t_{m-1} (t_m repeats t_0).
 template <typename Visit>
-void for_each_row(const Problem& problem, Visit&& visit) {
+void for_each_row(const Problem& problem, Visit&& visit, bool include_points = true) {
   const std::size_t m = problem.intervals();
   const auto n = static_cast<std::size_t>(problem.degree);
   const std::size_t d = problem.points.dimension;
   std::size_t row = 0;
   for (const EndCondition& c : problem.left) visit(row++, Row{n, problem.points.t[0], c.order, c.value.data()});
   const std::size_t point_rows = problem.periodic ? m : m + 1;
-  for (std::size_t i = 0; i < point_rows; ++i) {
+  if (!include_points) row += point_rows;
+  for (std::size_t i = 0; i < point_rows && include_points; ++i) {
     visit(row++, Row{i < m ? i + n : m + n - 1, problem.points.t[i], 0, problem.points.values.data() + i * d});
   }
   for (const EndCondition& c : problem.right) visit(row++, Row{m + n - 1, problem.points.t[m], c.order, c.value.data()});
@@ -159,12 +160,17 @@ CollocationSystem build_system(const Problem& problem) {
     }
   }
   const std::size_t size = problem.size();
-  CollocationSystem system{make_knots(problem.points.t, n, problem.periodic),
-                           BandedMatrix(size, lower, upper, problem.periodic), std::vector<double>(size * d),
+  detail::Vector<double> knots(knot_count(problem.intervals(), n));
+  fill_knots(problem.points.t, n, problem.periodic, knots);
+  CollocationSystem system{std::move(knots), BandedMatrix(size, lower, upper, problem.periodic),
+                           detail::Vector<double>(size * d),
                            problem.periodic ? static_cast<std::size_t>(periodic_shift(n)) : 0};
-  std::array<double, max_degree + 1> N;
-  for_each_row(problem, [&](std::size_t row, const Row& r) {
-    basis_functions(system.knots, n, r.span, r.t, r.order, N);
+  with_fixed_degree(n, [&]<int Degree>() {
+    std::array<double, max_degree + 1> N;
+    SpanReciprocals inverse{};
+    for_each_row(problem, [&](std::size_t row, const Row& r) {
+    span_reciprocals<Degree>(system.knots, n, r.span, inverse);
+    basis_functions<Degree>(system.knots, n, r.span, inverse, r.t, r.order, N);
     const std::size_t first = r.span - static_cast<std::size_t>(n);
     for (int k = 0; k <= n; ++k) {
       const double value = N[static_cast<std::size_t>(k)];
@@ -177,18 +183,15 @@ CollocationSystem build_system(const Problem& problem) {
       system.matrix.at(row, offset) = value;
     }
     std::copy_n(r.target, d, system.rhs.data() + row * d);
+    });
   });
   return system;
 }
 
-// The spline's coefficients c_0 .. c_{m+n-1} from the unknowns (periodic: unshifted, and the
-// last n repeating the first n).
-void unknowns_to_coefficients(const Problem& problem, std::span<const double> x, std::vector<double>& c) {
+// A periodic spline's coefficients c_0 .. c_{m+n-1} from the unknowns: unshifted, and the
+// last n repeating the first n.
+void unknowns_to_coefficients(const Problem& problem, std::span<const double> x, detail::Vector<double>& c) {
   const std::size_t d = problem.points.dimension;
-  if (!problem.periodic) {
-    c.assign(x.begin(), x.end());
-    return;
-  }
   const std::size_t m = problem.intervals();
   const auto n = static_cast<std::size_t>(problem.degree);
   const auto s = static_cast<std::size_t>(periodic_shift(problem.degree));
@@ -201,7 +204,7 @@ void unknowns_to_coefficients(const Problem& problem, std::span<const double> x,
 // empty), and the worst relative miss: point rows against max |p|, condition rows against
 // their own magnitude. NaN if anything overflowed.
 double residual(const Problem& problem, std::span<const double> knots, std::span<const double> c,
-                std::span<double> residual) {
+                std::span<double> residual, bool include_points = true) {
   const int n = problem.degree;
   const std::size_t d = problem.points.dimension;
   double largest_p = std::numeric_limits<double>::min();
@@ -225,7 +228,7 @@ double residual(const Problem& problem, std::span<const double> knots, std::span
       worst = std::isnan(relative) || std::isnan(worst) ? std::numeric_limits<double>::quiet_NaN()
                                                         : std::max(worst, relative);
     }
-  });
+  }, include_points);
   return worst;
 }
 
@@ -240,30 +243,46 @@ Spline interpolate(const Points& points, int degree, const Boundary& boundary) {
   // they help); one still above `fail` is an error: the system is too ill-conditioned for
   // these points to be met.
   constexpr int max_refinements = 3;
-  constexpr double refine = 1e-15;
+  constexpr double refine = 1e-14;
   constexpr double fail = 1e-10;
   const Problem problem = make_problem(points, degree, boundary);
   CollocationSystem system = build_system(problem);
   const std::size_t d = points.dimension;
   const BandedSolver solver(std::move(system.matrix));
-  std::vector<double> x = std::move(system.rhs);
+  detail::Vector<double> x = std::move(system.rhs);
   solver.solve(x, d);
-  std::vector<double> coefficients;
-  unknowns_to_coefficients(problem, x, coefficients);
-  double miss = residual(problem, system.knots, coefficients, {});
-  std::vector<double> correction;
+  // Open systems solve for the coefficients themselves; periodic ones for a shifted subset.
+  detail::Vector<double> periodic_coefficients;
+  auto coefficients_of = [&](const detail::Vector<double>& unknowns, detail::Vector<double>& storage) -> std::span<const double> {
+    if (!problem.periodic) return unknowns;
+    unknowns_to_coefficients(problem, unknowns, storage);
+    return storage;
+  };
+  // Fast path: when the a-priori bound shows every point is met to `refine` relative to
+  // max |p|, only the n - 1 condition rows are checked explicitly.
+  detail::Vector<double> correction(x.size());
+  double miss = std::numeric_limits<double>::quiet_NaN();
+  if (solver.residual_bound(x, d, correction)) {
+    double largest_p = std::numeric_limits<double>::min();
+    for (double v : points.values) largest_p = std::max(largest_p, std::abs(v));
+    const std::size_t first_point = problem.left.size() * d;
+    const std::size_t end_points = first_point + (problem.intervals() + 1) * d;
+    double bound = 0.0;
+    for (std::size_t i = first_point; i < end_points; ++i) bound = std::max(bound, correction[i]);
+    bound /= largest_p;
+    const double condition_miss = residual(problem, system.knots, x, {}, false);
+    if (bound <= refine && condition_miss <= refine) miss = std::max(bound, condition_miss);
+  }
+  if (std::isnan(miss)) miss = residual(problem, system.knots, coefficients_of(x, periodic_coefficients), {});
   for (int step = 0; step < max_refinements && !(miss <= refine); ++step) {
-    correction.resize(x.size());
-    residual(problem, system.knots, coefficients, correction);
+    residual(problem, system.knots, coefficients_of(x, periodic_coefficients), correction);
     solver.solve(correction, d);
-    std::vector<double> refined = x;
+    detail::Vector<double> refined = x;
     for (std::size_t i = 0; i < x.size(); ++i) refined[i] += correction[i];
-    std::vector<double> refined_coefficients;
-    unknowns_to_coefficients(problem, refined, refined_coefficients);
-    const double refined_miss = residual(problem, system.knots, refined_coefficients, {});
+    detail::Vector<double> refined_storage;
+    const double refined_miss = residual(problem, system.knots, coefficients_of(refined, refined_storage), {});
     if (!(refined_miss < miss) && !std::isnan(miss)) break;  // no longer improving
     x = std::move(refined);
-    coefficients = std::move(refined_coefficients);
     miss = refined_miss;
   }
   if (!(miss <= fail)) {
@@ -275,7 +294,9 @@ Spline interpolate(const Points& points, int degree, const Boundary& boundary) {
                                                           "an odd degree is not"
                                                         : ""));
   }
-  return Spline(degree, d, std::move(system.knots), std::move(coefficients), boundary);
+  if (problem.periodic) coefficients_of(x, periodic_coefficients);
+  return Spline(degree, d, std::move(system.knots), problem.periodic ? std::move(periodic_coefficients) : std::move(x),
+                boundary);
 }
 
 }  // namespace bspline

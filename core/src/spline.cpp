@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "bspline/basis.hpp"
 #include "bspline/error.hpp"
@@ -33,13 +34,92 @@ std::string_view to_string(Extrapolation mode) {
   return "?";
 }
 
-Spline::Spline(int degree, std::size_t dimension, std::vector<double> knots,
-               std::vector<double> coefficients, Boundary boundary)
+namespace {
+
+struct EvaluationJob {
+  std::span<const double> knots;
+  const double* coefficients;
+  std::size_t dimension;
+  int degree, order;
+  Extrapolation how;
+  double a, b;  // the domain
+  bool periodic;
+  std::size_t intervals;
+};
+
+// The evaluation loop: span search, basis triangle, sum of n + 1 terms per component.
+// FixedDegree > 0 is the degree known at compile time (0: any), as in the shader.
+template <int FixedDegree>
+void evaluate_samples(const EvaluationJob& job, std::span<const double> t, std::span<double> out) {
+  const int n = FixedDegree > 0 ? FixedDegree : job.degree;
+  const std::size_t d = job.dimension;
+  const double a = job.a;
+  const double b = job.b;
+  const double period = b - a;
+  const std::span<const double> knots = job.knots;
+  std::array<double, max_degree + 1> N;
+  SpanReciprocals inverse{};
+  const auto first_span = static_cast<std::size_t>(n);
+  const std::size_t last_span = knots.size() - first_span - 2;
+  // Where the previous sample's span does not hold t, start from where t would lie if the knots
+  // were uniform: exact for even spacing, a few gallops away for moderately uneven spacing.
+  const double spans_per_unit = static_cast<double>(job.intervals) / period;
+  std::size_t hint = first_span;
+  std::size_t cached_span = knots.size();  // the span whose reciprocals `inverse` holds
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    double x = t[i];
+    double* value = out.data() + i * d;
+    if (!(x >= a && x <= b)) {  // outside, or NaN
+      if (job.how == Extrapolation::nan) {
+        std::fill(value, value + d, std::numeric_limits<double>::quiet_NaN());
+        continue;
+      }
+      if (job.how == Extrapolation::clamp) {
+        x = x < a ? a : (x > b ? b : x);
+      } else if (job.how == Extrapolation::periodic) {
+        x = a + std::fmod(x - a, period);
+        if (x < a) x += period;
+      }
+    }
+    if (x == b && job.periodic) x = a;  // exact periodicity: the seam's knots carry rounding of + P
+    if (!(x >= knots[hint] && x < knots[hint + 2])) {
+      const double guess = (x - a) * spans_per_unit;
+      hint = guess > 0 ? first_span + std::min(static_cast<std::size_t>(guess), last_span - first_span) : first_span;
+    }
+    const std::size_t j = find_span(knots, n, x, hint);
+    hint = j;
+    if (j != cached_span) {
+      span_reciprocals<FixedDegree>(knots, n, j, inverse);
+      cached_span = j;
+    }
+    basis_functions<FixedDegree>(knots, n, j, inverse, x, job.order, N);
+    const double* cj = job.coefficients + (j - first_span) * d;
+    for (std::size_t k = 0; k < d; ++k) {
+      double sum = 0.0;
+      for (int r = 0; r <= n; ++r) sum += cj[static_cast<std::size_t>(r) * d + k] * N[static_cast<std::size_t>(r)];
+      value[k] = sum;
+    }
+  }
+}
+
+}  // namespace
+
+Spline::Spline(int degree, std::size_t dimension, std::span<const double> knots,
+               std::span<const double> coefficients, Boundary boundary)
+    : Spline(degree, dimension, detail::Vector<double>(knots.begin(), knots.end()),
+             detail::Vector<double>(coefficients.begin(), coefficients.end()), std::move(boundary)) {}
+
+Spline::Spline(int degree, std::size_t dimension, detail::Vector<double>&& knots,
+               detail::Vector<double>&& coefficients, Boundary boundary)
     : degree_(degree),
       dimension_(dimension),
       knots_(std::move(knots)),
       coefficients_(std::move(coefficients)),
       boundary_(std::move(boundary)) {
+  validate();
+}
+
+void Spline::validate() const {
   if (degree_ < 1 || degree_ > max_degree) {
     throw Error(ErrorKind::parameter, "degree " + std::to_string(degree_) + " is out of range 1.." +
                                           std::to_string(max_degree));
@@ -89,7 +169,7 @@ Spline::Spline(int degree, std::size_t dimension, std::vector<double> knots,
     }
     const std::vector<double> expected = make_knots(
         std::span<const double>(knots_).subspan(n, m + 1), degree_, true);
-    if (expected != knots_) {
+    if (!std::equal(expected.begin(), expected.end(), knots_.begin(), knots_.end())) {
       throw Error(ErrorKind::data, "periodic spline: the knots outside the domain are not its periodic extension");
     }
   }
@@ -124,36 +204,8 @@ void Spline::evaluate(std::span<const double> t, std::span<double> out, int orde
     std::fill(out.begin(), out.end(), 0.0);
     return;
   }
-  const double period = b - a;
-  const double* c = coefficients_.data();
-  std::array<double, max_degree + 1> N;
-  std::size_t hint = static_cast<std::size_t>(degree_);
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    double x = t[i];
-    double* value = out.data() + i * d;
-    if (!(x >= a && x <= b)) {  // outside, or NaN
-      if (how == Extrapolation::nan) {
-        std::fill(value, value + d, std::numeric_limits<double>::quiet_NaN());
-        continue;
-      }
-      if (how == Extrapolation::clamp) {
-        x = x < a ? a : (x > b ? b : x);
-      } else if (how == Extrapolation::periodic) {
-        x = a + std::fmod(x - a, period);
-        if (x < a) x += period;
-      }
-    }
-    if (x == b && periodic()) x = a;  // exact periodicity: the seam's knots carry rounding of + P
-    const std::size_t j = find_span(knots_, degree_, x, hint);
-    hint = j;
-    basis_functions(knots_, degree_, j, x, order, N);
-    const double* cj = c + (j - static_cast<std::size_t>(degree_)) * d;
-    for (std::size_t k = 0; k < d; ++k) {
-      double sum = 0.0;
-      for (int r = 0; r <= degree_; ++r) sum += cj[static_cast<std::size_t>(r) * d + k] * N[static_cast<std::size_t>(r)];
-      value[k] = sum;
-    }
-  }
+  const EvaluationJob job{knots_, coefficients_.data(), d, degree_, order, how, a, b, periodic(), intervals()};
+  with_fixed_degree(degree_, [&]<int Degree>() { evaluate_samples<Degree>(job, t, out); });
 }
 
 std::vector<double> Spline::evaluate(double t, int order, std::optional<Extrapolation> mode) const {

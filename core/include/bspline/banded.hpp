@@ -3,11 +3,14 @@
 // elimination. O(size * band^2) time, O(size * band) memory.
 #pragma once
 
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
+
+#include "bspline/detail/memory.hpp"
 
 namespace bspline {
 
@@ -25,8 +28,13 @@ class BandedMatrix {
 
   // Entry (row, row + offset), the column taken modulo size() when cyclic.
   // Preconditions (asserted): -lower <= offset <= upper; the column exists when not cyclic.
-  double& at(std::size_t row, int offset);
-  double at(std::size_t row, int offset) const;
+  double& at(std::size_t row, int offset) {
+    assert(row < size_ && offset >= -lower_ && offset <= upper_);
+    assert(cyclic_ || (static_cast<std::ptrdiff_t>(row) + offset >= 0 &&
+                       static_cast<std::size_t>(static_cast<std::ptrdiff_t>(row) + offset) < size_));
+    return data_[row * width_ + static_cast<std::size_t>(offset + lower_)];
+  }
+  double at(std::size_t row, int offset) const { return const_cast<BandedMatrix*>(this)->at(row, offset); }
 
   // Entry (row, column) of the full matrix, 0 outside the band; aliased cyclic offsets (tiny
   // sizes) add up. For printing and tests.
@@ -40,7 +48,7 @@ class BandedMatrix {
   int lower_, upper_;
   bool cyclic_;
   std::size_t width_;  // stored slots per row: lower + upper + 1 + lower (fill)
-  std::vector<double> data_;
+  detail::ZeroedArray data_;
 };
 
 // LU factors of a (non-cyclic) banded matrix, partial pivoting within the band.
@@ -54,10 +62,17 @@ class BandedLU {
   // Overwrites rhs (size() rows of `columns` values, row-major) with the solution.
   void solve(std::span<double> rhs, std::size_t columns) const;
 
+  // A rigorous elementwise bound on |b - A x| for x computed by solve(): Wilkinson's
+  // gamma_k |L||U||x| for the equilibrated system, scaled back per row. O(size * band), no
+  // basis evaluation, so a fit can skip computing its residual when the bound is tiny.
+  // Writes size() rows of `columns` values into `bound`.
+  void residual_bound(std::span<const double> x, std::size_t columns, std::span<double> bound) const;
+
  private:
   BandedMatrix a_;
   std::vector<std::uint8_t> pivot_;         // row swapped with row k is k + pivot_[k] (<= lower)
   std::vector<std::int16_t> row_exponent_;  // row i of A was multiplied by 2^-row_exponent_[i]
+  detail::Vector<double> inverse_pivot_;    // 1 / U(k, k)
 };
 
 // Factors a banded or cyclic matrix once and solves A x = b for any number of right-hand
@@ -72,6 +87,9 @@ class BandedSolver {
   std::size_t size() const noexcept { return size_; }
   // Overwrites rhs (size() rows of `columns` values, row-major) with the solution.
   void solve(std::span<double> rhs, std::size_t columns) const;
+
+  // BandedLU::residual_bound for a plain band; false (nothing written) for a cyclic one.
+  bool residual_bound(std::span<const double> x, std::size_t columns, std::span<double> bound) const;
 
  private:
   struct Cyclic;  // the bordered factors of a cyclic matrix

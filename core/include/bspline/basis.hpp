@@ -6,14 +6,49 @@
 #include <cassert>
 #include <cstddef>
 #include <span>
+#include <utility>
 
 namespace bspline {
 
 inline constexpr int max_degree = 15;
 
+// Calls f.template operator()<D>() with D = degree for 1 <= degree <= max_degree, else with
+// D = 0: the hot loops take the degree as a compile-time constant (like the shader's
+// specialization constant), so the compiler unrolls the triangle.
+template <typename F>
+void with_fixed_degree(int degree, F&& f) {
+  [&]<int... D>(std::integer_sequence<int, D...>) {
+    const bool fixed = ((degree == D + 1 ? (f.template operator()<D + 1>(), true) : false) || ...);
+    if (!fixed) f.template operator()<0>();
+  }(std::make_integer_sequence<int, max_degree>{});
+}
+
+// The reciprocal knot differences of one span j, the only divisions of the triangle:
+// inverse[p(p-1)/2 + r] = 1 / (l_{j+r+1} - l_{j+r+1-p}), p = 1..n, r = 0..p-1. They depend on
+// the span alone, so dense samples compute them once per span.
+inline constexpr std::size_t reciprocal_count(int degree) {
+  return static_cast<std::size_t>(degree) * static_cast<std::size_t>(degree + 1) / 2;
+}
+using SpanReciprocals = std::array<double, reciprocal_count(max_degree)>;
+
+// Fills `inverse` for span j = span. Preconditions: those of basis_functions.
+// FixedDegree > 0 (equal to degree) lets the compiler unroll the loops; the arithmetic is the same.
+template <int FixedDegree = 0>
+inline void span_reciprocals(std::span<const double> knots, int runtime_degree, std::size_t span,
+                             SpanReciprocals& inverse) {
+  const int degree = FixedDegree > 0 ? FixedDegree : runtime_degree;
+  assert(degree == runtime_degree && degree >= 0 && degree <= max_degree);
+  assert(span >= static_cast<std::size_t>(degree) && span + degree + 1 < knots.size());
+  const double* lambda = knots.data() + span;
+  std::size_t i = 0;
+  for (int p = 1; p <= degree; ++p) {
+    for (int r = 0; r < p; ++r) inverse[i++] = 1.0 / (lambda[r + 1] - lambda[r + 1 - p]);
+  }
+}
+
 // Writes N_{j-n}^n(t) .. N_j^n(t) (order = 0) or their derivatives of the given order into
-// out[0..n], for j = span. The triangle climbs from N_j^0 = 1 one degree at a time; the
-// first n - order levels use the value recurrence (seed step 2),
+// out[0..n], for j = span and that span's reciprocals. The triangle climbs from N_j^0 = 1 one
+// degree at a time; the first n - order levels use the value recurrence (seed step 2),
 //   N_i^p = (t - l_i) / (l_{i+p} - l_i) N_i^{p-1} + (l_{i+p+1} - t) / (l_{i+p+1} - l_{i+1}) N_{i+1}^{p-1},
 // and the last `order` levels the derivative recurrence (seed step 3),
 //   D N_i^p = p (D N_i^{p-1} / (l_{i+p} - l_i) - D N_{i+1}^{p-1} / (l_{i+p+1} - l_{i+1})).
@@ -21,9 +56,12 @@ inline constexpr int max_degree = 15;
 // Orders above n give zeros. No allocation.
 // Preconditions (asserted): 0 <= degree <= max_degree, order >= 0, span >= degree,
 // span + degree + 1 < knots.size(), out.size() >= degree + 1, distinct knots where divided by.
-inline void basis_functions(std::span<const double> knots, int degree, std::size_t span, double t,
-                            int order, std::span<double> out) {
-  assert(degree >= 0 && degree <= max_degree && order >= 0);
+// FixedDegree > 0 (equal to degree) lets the compiler unroll the loops; the arithmetic is the same.
+template <int FixedDegree = 0>
+inline void basis_functions(std::span<const double> knots, int runtime_degree, std::size_t span,
+                            const SpanReciprocals& inverse, double t, int order, std::span<double> out) {
+  const int degree = FixedDegree > 0 ? FixedDegree : runtime_degree;
+  assert(degree == runtime_degree && degree >= 0 && degree <= max_degree && order >= 0);
   assert(span >= static_cast<std::size_t>(degree) && span + degree + 1 < knots.size());
   assert(out.size() > static_cast<std::size_t>(degree));
   const double* lambda = knots.data() + span;  // lambda[k] = l_{j+k}, k in [-n, n+1]
@@ -34,26 +72,33 @@ inline void basis_functions(std::span<const double> knots, int degree, std::size
   }
   N[0] = 1.0;
   const int value_levels = degree - order;
-  for (int p = 1; p <= degree; ++p) {
+  const double* level = inverse.data();
+  for (int p = 1; p <= degree; level += p, ++p) {
     // N[r] holds N_{j-p+1+r}^{p-1}, whose support is [lambda[r+1-p], lambda[r+1]).
     double saved = 0.0;
     if (p <= value_levels) {
       for (int r = 0; r < p; ++r) {
-        const double lo = lambda[r + 1 - p];
-        const double hi = lambda[r + 1];
-        const double temp = N[r] / (hi - lo);
-        N[r] = saved + (hi - t) * temp;
-        saved = (t - lo) * temp;
+        const double temp = N[r] * level[r];
+        N[r] = saved + (lambda[r + 1] - t) * temp;
+        saved = (t - lambda[r + 1 - p]) * temp;
       }
     } else {
       for (int r = 0; r < p; ++r) {
-        const double temp = p * N[r] / (lambda[r + 1] - lambda[r + 1 - p]);
+        const double temp = p * N[r] * level[r];
         N[r] = saved - temp;
         saved = temp;
       }
     }
     N[p] = saved;
   }
+}
+
+// The same for a one-off evaluation: computes the span's reciprocals first.
+inline void basis_functions(std::span<const double> knots, int degree, std::size_t span, double t,
+                            int order, std::span<double> out) {
+  SpanReciprocals inverse;
+  span_reciprocals(knots, degree, span, inverse);
+  basis_functions(knots, degree, span, inverse, t, order, out);
 }
 
 // Writes every derivative order 0..max_order of the nonzero basis functions:

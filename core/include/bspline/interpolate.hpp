@@ -9,6 +9,7 @@
 
 #include "bspline/banded.hpp"
 #include "bspline/boundary.hpp"
+#include "bspline/detail/memory.hpp"
 #include "bspline/spline.hpp"
 
 namespace bspline {
@@ -23,9 +24,9 @@ struct Points {
 
 // The linear system of seed step 4, before it is solved.
 struct CollocationSystem {
-  std::vector<double> knots;  // lambda_0 .. lambda_{m+2n}
-  BandedMatrix matrix;        // open: rows = left conditions, the m + 1 points, right conditions
-  std::vector<double> rhs;    // one row of `dimension` values per matrix row
+  detail::Vector<double> knots;  // lambda_0 .. lambda_{m+2n}
+  BandedMatrix matrix;           // open: rows = left conditions, the m + 1 points, right conditions
+  detail::Vector<double> rhs;    // one row of `dimension` values per matrix row
   // Periodic systems are cyclic, m x m: unknown q is coefficient (q + shift) mod m, a shift
   // that centres the band. Open systems have shift 0 and m + n unknowns.
   std::size_t shift = 0;

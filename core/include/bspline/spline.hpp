@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bspline/boundary.hpp"
+#include "bspline/detail/memory.hpp"
 
 namespace bspline {
 
@@ -32,8 +33,11 @@ class Spline {
   // the last n rows repeat the first n. `boundary` records how it was made.
   // Throws Error(parameter) for a degree out of 1..max_degree or a zero dimension, and
   // Error(data) for any inconsistent or non-finite part, naming it.
-  Spline(int degree, std::size_t dimension, std::vector<double> knots,
-         std::vector<double> coefficients, Boundary boundary);
+  Spline(int degree, std::size_t dimension, std::span<const double> knots,
+         std::span<const double> coefficients, Boundary boundary);
+  // The same, taking over arrays in the core's own storage (no copy).
+  Spline(int degree, std::size_t dimension, detail::Vector<double>&& knots,
+         detail::Vector<double>&& coefficients, Boundary boundary);
 
   int degree() const noexcept { return degree_; }
   std::size_t dimension() const noexcept { return dimension_; }
@@ -63,8 +67,10 @@ class Spline {
  private:
   int degree_;
   std::size_t dimension_;
-  std::vector<double> knots_;
-  std::vector<double> coefficients_;
+  void validate() const;
+
+  detail::Vector<double> knots_;
+  detail::Vector<double> coefficients_;
   Boundary boundary_;
 };
 

@@ -1,0 +1,3 @@
+# Benchmark programs, run by hand (bench/run.sh); never part of ctest.
+add_executable(bench_core bench_core.cpp)
+target_link_libraries(bench_core PRIVATE bspline::core bspline::warnings)

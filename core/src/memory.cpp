@@ -1,0 +1,62 @@
+#include "bspline/detail/memory.hpp"
+
+#include <cstdlib>
+#include <new>
+#include <utility>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace bspline::detail {
+namespace {
+constexpr std::size_t mapping_threshold = std::size_t{4} << 20;  // bytes
+constexpr std::size_t huge_page = std::size_t{2} << 20;
+
+std::size_t mapped_size(std::size_t bytes) { return (bytes + huge_page - 1) / huge_page * huge_page; }
+}  // namespace
+
+void* allocate_zeroed(std::size_t bytes) {
+#if defined(__linux__)
+  if (bytes >= mapping_threshold) {
+    const std::size_t rounded = mapped_size(bytes);
+    void* p = ::mmap(nullptr, rounded, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED) throw std::bad_alloc();
+    ::madvise(p, rounded, MADV_HUGEPAGE);  // a hint: without THP the pages are just smaller
+    return p;
+  }
+#endif
+  void* p = std::calloc(bytes == 0 ? 1 : bytes, 1);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+
+void deallocate(void* p, std::size_t bytes) noexcept {
+  if (p == nullptr) return;
+#if defined(__linux__)
+  if (bytes >= mapping_threshold) {
+    ::munmap(p, mapped_size(bytes));
+    return;
+  }
+#endif
+  std::free(p);
+}
+
+ZeroedArray::ZeroedArray(std::size_t count)
+    : data_(static_cast<double*>(allocate_zeroed(count * sizeof(double)))), size_(count) {}
+
+ZeroedArray::ZeroedArray(ZeroedArray&& other) noexcept
+    : data_(std::exchange(other.data_, nullptr)), size_(std::exchange(other.size_, 0)) {}
+
+ZeroedArray& ZeroedArray::operator=(ZeroedArray&& other) noexcept {
+  if (this != &other) {
+    deallocate(data_, size_ * sizeof(double));
+    data_ = std::exchange(other.data_, nullptr);
+    size_ = std::exchange(other.size_, 0);
+  }
+  return *this;
+}
+
+ZeroedArray::~ZeroedArray() { deallocate(data_, size_ * sizeof(double)); }
+
+}  // namespace bspline::detail
