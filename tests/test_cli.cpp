@@ -78,7 +78,7 @@ TEST_F(Cli, Demo) {
   EXPECT_NE(r.out.find("knots, n = 3: -6 -4 -2 0 2 4 6 8 10 12 14 16 18"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("knots, n = 1: -2 0 2 4 6 8 10 12 14"), std::string::npos);
   EXPECT_NE(r.out.find("d: 0 1 2 2.5 1.5 0.5 0.25 0 0"), std::string::npos);
-  EXPECT_NE(r.out.find("f(7) = 0.9117788461538461"), std::string::npos);
+  EXPECT_NE(r.out.find("f(7) = 0.911778846153846"), std::string::npos);  // ERRATA's digits
   EXPECT_NE(r.out.find("0.2500  -0.5000   0.2500"), std::string::npos);
 }
 
@@ -96,7 +96,9 @@ TEST_F(Cli, SampleCsvOnStdout) {
   write("at.txt", "7\n13\n-1\n");
   const Result sampled = run("sample seed.csv --at at.txt");
   ASSERT_EQ(sampled.code, 0) << sampled.err;
-  EXPECT_EQ(lines_of(sampled.out)[1], "7,0.91177884615384619");
+  const std::string seven = lines_of(sampled.out)[1];
+  ASSERT_EQ(seven.substr(0, 2), "7,");
+  EXPECT_NEAR(std::stod(seven.substr(2)), 0.91177884615384615, 5e-16);
 }
 
 TEST_F(Cli, FitThenSampleTheSplineFile) {

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cassert>
 #include <cmath>
+#include <optional>
 #include <limits>
 #include <string>
 #include <utility>
@@ -69,9 +70,18 @@ int binary_exponent(double x) {
 // the common one-column case.
 template <std::size_t FixedColumns>
 void substitute(const double* data, std::size_t n, std::size_t kl, std::size_t ku, std::size_t w,
-                const std::uint8_t* pivot, const double* inverse_pivot, double* b, std::size_t runtime_columns) {
+                const std::uint8_t* pivot, const std::int16_t* row_exponent, const double* inverse_pivot, double* b,
+                std::size_t runtime_columns) {
   const std::size_t columns = FixedColumns > 0 ? FixedColumns : runtime_columns;
+  // Row r's right-hand side is equilibrated like row r of A, just before step r - kl uses it.
+  auto equilibrate = [&](std::size_t r) {
+    if (row_exponent[r] == 0) return;
+    const double factor = power_of_two(-row_exponent[r]);
+    for (std::size_t j = 0; j < columns; ++j) b[r * columns + j] *= factor;
+  };
+  for (std::size_t r = 0; r < std::min(n, kl); ++r) equilibrate(r);
   for (std::size_t k = 0; k < n; ++k) {
+    if (k + kl < n) equilibrate(k + kl);
     const std::size_t p = k + pivot[k];
     if (p != k) std::swap_ranges(b + k * columns, b + (k + 1) * columns, b + p * columns);
     const std::size_t below = std::min(kl, n - 1 - k);
@@ -109,22 +119,25 @@ BandedLU::BandedLU(BandedMatrix&& matrix)
   double* data = a_.data_.data();
   // Row equilibration by powers of two (exact, so it changes no digit of the result, only
   // which rows pivoting prefers and what counts as negligible): each row's largest entry
-  // lands in [0.5, 1). Derivative rows of close knots are large without it.
-  for (std::size_t i = 0; i < n; ++i) {
+  // lands in [0.5, 1). Derivative rows of close knots are large without it. Each row is
+  // scaled just before elimination first touches it, in the same pass over memory.
+  auto equilibrate = [&](std::size_t i) {
     double* row = data + i * w;
     double largest = 0.0;
     for (std::size_t k = 0; k < w; ++k) largest = std::max(largest, std::abs(row[k]));
     const int exponent = binary_exponent(largest);
     row_exponent_[i] = static_cast<std::int16_t>(exponent);
-    if (exponent == 0) continue;
+    if (exponent == 0) return;
     const double factor = power_of_two(-exponent);
     for (std::size_t k = 0; k < w; ++k) row[k] *= factor;
-  }
+  };
+  for (std::size_t i = 0; i < std::min(n, kl); ++i) equilibrate(i);
   const double negligible = singular_threshold(1.0, kl + ku + 1);
 
   // Row r's slot for column c is data[r * w + kl + (c - r)]: u(k)[o] = A(k, k + o) and
   // A(k + i, k) = data[(k + i) * w + kl - i].
   for (std::size_t k = 0; k < n; ++k) {
+    if (k + kl < n) equilibrate(k + kl);
     const std::size_t below = std::min(kl, n - 1 - k);
     const std::size_t right = std::min(kl + ku, n - 1 - k);
     std::size_t p = 0;
@@ -145,6 +158,7 @@ BandedLU::BandedLU(BandedMatrix&& matrix)
     }
     const double inverse = 1.0 / u[0];
     inverse_pivot_[k] = inverse;
+    for (std::size_t o = 0; o <= right; ++o) growth_ = std::max(growth_, std::abs(u[o]));  // row k of U is final
     for (std::size_t i = 1; i <= below; ++i) {
       double* row = data + (k + i) * w + kl - i;  // row[o] = A(k + i, k + o)
       const double l = row[0] * inverse;
@@ -158,58 +172,40 @@ BandedLU::BandedLU(BandedMatrix&& matrix)
 void BandedLU::solve(std::span<double> rhs, std::size_t columns) const {
   const std::size_t n = a_.size_;
   assert(rhs.size() == n * columns);
-  double* b = rhs.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (row_exponent_[i] == 0) continue;
-    const double factor = power_of_two(-row_exponent_[i]);
-    for (std::size_t j = 0; j < columns; ++j) b[i * columns + j] *= factor;
-  }
   const auto kl = static_cast<std::size_t>(a_.lower_);
   const auto ku = static_cast<std::size_t>(a_.upper_);
   if (columns == 1) {
-    substitute<1>(a_.data_.data(), n, kl, ku, a_.width_, pivot_.data(), inverse_pivot_.data(), b, 1);
+    substitute<1>(a_.data_.data(), n, kl, ku, a_.width_, pivot_.data(), row_exponent_.data(), inverse_pivot_.data(),
+                  rhs.data(), 1);
   } else {
-    substitute<0>(a_.data_.data(), n, kl, ku, a_.width_, pivot_.data(), inverse_pivot_.data(), b, columns);
+    substitute<0>(a_.data_.data(), n, kl, ku, a_.width_, pivot_.data(), row_exponent_.data(), inverse_pivot_.data(),
+                  rhs.data(), columns);
   }
 }
 
-void BandedLU::residual_bound(std::span<const double> x, std::size_t columns, std::span<double> bound) const {
+double BandedLU::residual_scale(std::size_t first_row, std::size_t last_row) const {
+  if (first_row >= last_row) return 0.0;
   const std::size_t n = a_.size_;
-  assert(x.size() == n * columns && bound.size() == n * columns);
   const auto kl = static_cast<std::size_t>(a_.lower_);
-  const auto ku = static_cast<std::size_t>(a_.upper_);
   const std::size_t w = a_.width_;
   const double* data = a_.data_.data();
-  auto entry = [&](std::size_t row, std::size_t column) { return data[row * w + column + kl - row]; };
-  double* z = bound.data();
-  // z = |U| |x|
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t last_column = std::min(n - 1, k + kl + ku);
-    for (std::size_t j = 0; j < columns; ++j) {
-      double sum = 0.0;
-      for (std::size_t c = k; c <= last_column; ++c) sum += std::abs(entry(k, c)) * std::abs(x[c * columns + j]);
-      z[k * columns + j] = sum;
-    }
-  }
-  // z = |L| z with L in elimination form: undo the steps from the last, each as |L_k^-1|
-  // then its row swap, which leaves z in the original row order.
+  // z = |M^-1| 1 for the elimination form A = M^-1 U, M = L_{n-1} P_{n-1} ... L_0 P_0:
+  // apply |L_k^-1| then P_k from the last step to the first (z ends in the original row order).
+  std::vector<double> z(n, 1.0);
   for (std::size_t k = n; k-- > 0;) {
-    const std::size_t last_row = std::min(n - 1, k + kl);
-    for (std::size_t r = k + 1; r <= last_row; ++r) {
-      const double l = std::abs(entry(r, k));
-      for (std::size_t j = 0; j < columns; ++j) z[r * columns + j] += l * z[k * columns + j];
-    }
+    const std::size_t below = std::min(kl, n - 1 - k);
+    for (std::size_t i = 1; i <= below; ++i) z[k + i] += std::abs(data[(k + i) * w + kl - i]) * z[k];
     const std::size_t p = k + pivot_[k];
-    if (p != k) std::swap_ranges(z + k * columns, z + (k + 1) * columns, z + p * columns);
+    if (p != k) std::swap(z[k], z[p]);
   }
-  // gamma_k = k u / (1 - k u) with k the longest inner product (band + fill) times three.
+  double worst = 0.0;
+  for (std::size_t i = first_row; i < last_row; ++i) worst = std::max(worst, z[i] * power_of_two(row_exponent_[i]));
+  // gamma_k = k u / (1 - k u), k = 3 x the longest inner product (band + fill); |U| row sums
+  // are at most (lower + upper + 1) times its largest entry.
   const double u = std::numeric_limits<double>::epsilon() / 2;
-  const double k_terms = 3.0 * static_cast<double>(w);
-  const double gamma = k_terms * u / (1.0 - k_terms * u);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double factor = gamma * power_of_two(row_exponent_[i]);  // back to the unscaled row
-    for (std::size_t j = 0; j < columns; ++j) z[i * columns + j] *= factor;
-  }
+  const double terms = 3.0 * static_cast<double>(w);
+  const double gamma = terms * u / (1.0 - terms * u);
+  return gamma * static_cast<double>(a_.lower_ + a_.upper_ + 1) * growth_ * worst;
 }
 
 }  // namespace bspline

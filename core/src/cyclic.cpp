@@ -167,10 +167,9 @@ void BandedSolver::solve(std::span<double> rhs, std::size_t columns) const {
   }
 }
 
-bool BandedSolver::residual_bound(std::span<const double> x, std::size_t columns, std::span<double> bound) const {
-  if (cyclic_) return false;
-  band_->residual_bound(x, columns, bound);
-  return true;
+std::optional<double> BandedSolver::residual_scale(std::size_t first_row, std::size_t last_row) const {
+  if (cyclic_) return std::nullopt;
+  return band_->residual_scale(first_row, last_row);
 }
 
 void solve_banded(BandedMatrix&& matrix, std::span<double> rhs, std::size_t columns) {

@@ -244,6 +244,7 @@ Spline interpolate(const Points& points, int degree, const Boundary& boundary) {
   // these points to be met.
   constexpr int max_refinements = 3;
   constexpr double refine = 1e-14;
+  constexpr double guaranteed = 1e-12;  // what an a-priori bound must show to skip the residual
   constexpr double fail = 1e-10;
   const Problem problem = make_problem(points, degree, boundary);
   CollocationSystem system = build_system(problem);
@@ -258,23 +259,29 @@ Spline interpolate(const Points& points, int degree, const Boundary& boundary) {
     unknowns_to_coefficients(problem, unknowns, storage);
     return storage;
   };
-  // Fast path: when the a-priori bound shows every point is met to `refine` relative to
+  // Fast path: when the a-priori bound shows every point is met to `guaranteed` relative to
   // max |p|, only the n - 1 condition rows are checked explicitly.
-  detail::Vector<double> correction(x.size());
   double miss = std::numeric_limits<double>::quiet_NaN();
-  if (solver.residual_bound(x, d, correction)) {
+  bool certified = false;
+  const std::size_t first_point = problem.left.size();
+  // Small systems always get one refinement step (it is cheap there and buys the last ulp).
+  const std::size_t small_system = 10000;
+  if (const auto scale = solver.residual_scale(first_point, first_point + problem.intervals() + 1);
+      scale && x.size() > small_system) {
     double largest_p = std::numeric_limits<double>::min();
     for (double v : points.values) largest_p = std::max(largest_p, std::abs(v));
-    const std::size_t first_point = problem.left.size() * d;
-    const std::size_t end_points = first_point + (problem.intervals() + 1) * d;
-    double bound = 0.0;
-    for (std::size_t i = first_point; i < end_points; ++i) bound = std::max(bound, correction[i]);
-    bound /= largest_p;
+    double largest_x = 0.0;
+    for (double v : x) largest_x = std::max(largest_x, std::abs(v));
+    const double bound = *scale * largest_x / largest_p;
     const double condition_miss = residual(problem, system.knots, x, {}, false);
-    if (bound <= refine && condition_miss <= refine) miss = std::max(bound, condition_miss);
+    certified = bound <= guaranteed && condition_miss <= refine;
+    if (certified) miss = std::max(bound, condition_miss);
   }
   if (std::isnan(miss)) miss = residual(problem, system.knots, coefficients_of(x, periodic_coefficients), {});
-  for (int step = 0; step < max_refinements && !(miss <= refine); ++step) {
+  detail::Vector<double> correction;
+  for (int step = 0; !certified && step < max_refinements && (!(miss <= refine) || (step == 0 && x.size() <= small_system));
+       ++step) {
+    correction.resize(x.size());
     residual(problem, system.knots, coefficients_of(x, periodic_coefficients), correction);
     solver.solve(correction, d);
     detail::Vector<double> refined = x;

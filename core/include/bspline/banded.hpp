@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -62,17 +63,18 @@ class BandedLU {
   // Overwrites rhs (size() rows of `columns` values, row-major) with the solution.
   void solve(std::span<double> rhs, std::size_t columns) const;
 
-  // A rigorous elementwise bound on |b - A x| for x computed by solve(): Wilkinson's
-  // gamma_k |L||U||x| for the equilibrated system, scaled back per row. O(size * band), no
-  // basis evaluation, so a fit can skip computing its residual when the bound is tiny.
-  // Writes size() rows of `columns` values into `bound`.
-  void residual_bound(std::span<const double> x, std::size_t columns, std::span<double> bound) const;
+  // For rows [first_row, last_row): a factor s with |b - A x|_i <= s max|x| for every x that
+  // solve() computes: Wilkinson's backward error gamma_k |M^-1||U||x| of the elimination,
+  // through the growth of U and the rows' equilibration. O(size * lower), no basis
+  // evaluation, so a fit can skip computing its residual when s max|x| is tiny.
+  double residual_scale(std::size_t first_row, std::size_t last_row) const;
 
  private:
   BandedMatrix a_;
   std::vector<std::uint8_t> pivot_;         // row swapped with row k is k + pivot_[k] (<= lower)
   std::vector<std::int16_t> row_exponent_;  // row i of A was multiplied by 2^-row_exponent_[i]
   detail::Vector<double> inverse_pivot_;    // 1 / U(k, k)
+  double growth_ = 0.0;                     // max |U(i, j)| of the equilibrated matrix
 };
 
 // Factors a banded or cyclic matrix once and solves A x = b for any number of right-hand
@@ -88,8 +90,8 @@ class BandedSolver {
   // Overwrites rhs (size() rows of `columns` values, row-major) with the solution.
   void solve(std::span<double> rhs, std::size_t columns) const;
 
-  // BandedLU::residual_bound for a plain band; false (nothing written) for a cyclic one.
-  bool residual_bound(std::span<const double> x, std::size_t columns, std::span<double> bound) const;
+  // BandedLU::residual_scale for a plain band; nullopt for a cyclic one.
+  std::optional<double> residual_scale(std::size_t first_row, std::size_t last_row) const;
 
  private:
   struct Cyclic;  // the bordered factors of a cyclic matrix
