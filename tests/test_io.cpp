@@ -33,6 +33,11 @@ std::string data_error(auto&& call) {
   return "";
 }
 
+template <typename Range>
+std::vector<double> as_vector(const Range& r) {
+  return std::vector<double>(r.begin(), r.end());
+}
+
 std::string npy_bytes(const std::vector<std::size_t>& shape, const std::vector<double>& data) {
   return npy_header(shape) + std::string(reinterpret_cast<const char*>(data.data()), data.size() * 8);
 }
@@ -43,12 +48,12 @@ TEST(Io, TextPointsWithHeaderCommentsAndEitherSeparator) {
   const std::string path = temp_file("a.csv", "# a comment\nt, x, y\n0, 1, 2  # trailing\n\n1,3,4\n2.5e0 , -5 , +6\n");
   const PointTable table = read_points(path);
   EXPECT_EQ(table.dimension, 2u);
-  EXPECT_EQ(table.t, (std::vector<double>{0, 1, 2.5}));
-  EXPECT_EQ(table.values, (std::vector<double>{1, 2, 3, 4, -5, 6}));
+  EXPECT_EQ(as_vector(table.t), (std::vector<double>{0, 1, 2.5}));
+  EXPECT_EQ(as_vector(table.values), (std::vector<double>{1, 2, 3, 4, -5, 6}));
   EXPECT_EQ(table.lines, (std::vector<std::size_t>{3, 5, 6}));
   const PointTable spaces = read_points(temp_file("b.txt", "0 1\n1\t2\r\n2   3"));
-  EXPECT_EQ(spaces.t, (std::vector<double>{0, 1, 2}));
-  EXPECT_EQ(spaces.values, (std::vector<double>{1, 2, 3}));
+  EXPECT_EQ(as_vector(spaces.t), (std::vector<double>{0, 1, 2}));
+  EXPECT_EQ(as_vector(spaces.values), (std::vector<double>{1, 2, 3}));
 }
 
 TEST(Io, TextErrorsNameFileLineAndValue) {
@@ -78,14 +83,14 @@ TEST(Io, TextErrorsNameFileLineAndValue) {
 
 TEST(Io, NpyPointsInCAndFortranOrder) {
   const PointTable c = read_points(temp_file("c.npy", npy_bytes({3, 2}, {0, 1, 1, 2, 2, 4})));
-  EXPECT_EQ(c.t, (std::vector<double>{0, 1, 2}));
-  EXPECT_EQ(c.values, (std::vector<double>{1, 2, 4}));
+  EXPECT_EQ(as_vector(c.t), (std::vector<double>{0, 1, 2}));
+  EXPECT_EQ(as_vector(c.values), (std::vector<double>{1, 2, 4}));
   std::string header = npy_header({3, 2});
   header.replace(header.find("False"), 5, "True ");
   const std::vector<double> columns = {0, 1, 2, 1, 2, 4};
   const PointTable f = read_points(temp_file("f.npy", header + std::string(reinterpret_cast<const char*>(columns.data()), 48)));
-  EXPECT_EQ(f.t, c.t);
-  EXPECT_EQ(f.values, c.values);
+  EXPECT_EQ(as_vector(f.t), as_vector(c.t));
+  EXPECT_EQ(as_vector(f.values), as_vector(c.values));
   EXPECT_EQ(npy_header({3, 2}).size() % 64, 0u);
 }
 

@@ -70,8 +70,7 @@ int binary_exponent(double x) {
 // the common one-column case.
 template <std::size_t FixedColumns>
 void substitute(const double* data, std::size_t n, std::size_t kl, std::size_t ku, std::size_t w,
-                const std::uint8_t* pivot, const std::int16_t* row_exponent, const double* inverse_pivot, double* b,
-                std::size_t runtime_columns) {
+                const std::uint8_t* pivot, const std::int16_t* row_exponent, double* b, std::size_t runtime_columns) {
   const std::size_t columns = FixedColumns > 0 ? FixedColumns : runtime_columns;
   // Row r's right-hand side is equilibrated like row r of A, just before step r - kl uses it.
   auto equilibrate = [&](std::size_t r) {
@@ -95,14 +94,14 @@ void substitute(const double* data, std::size_t n, std::size_t kl, std::size_t k
   // Back substitution sums the far terms first and x_{k+1} last: only that last step lies on
   // the row-to-row dependency chain, which is what bounds the speed here.
   for (std::size_t k = n; k-- > 0;) {
-    const double* u = data + k * w + kl;  // u[o] = U(k, k + o)
+    const double* u = data + k * w + kl;  // u[o] = U(k, k + o), u[0] = 1 / U(k, k)
     const std::size_t right = std::min(kl + ku, n - 1 - k);
     double* bk = b + k * columns;
     for (std::size_t j = 0; j < columns; ++j) {
       double sum = bk[j];
       for (std::size_t o = right; o >= 2; --o) sum -= u[o] * b[(k + o) * columns + j];
       if (right >= 1) sum -= u[1] * b[(k + 1) * columns + j];
-      bk[j] = sum * inverse_pivot[k];
+      bk[j] = sum * u[0];
     }
   }
 }
@@ -110,7 +109,7 @@ void substitute(const double* data, std::size_t n, std::size_t kl, std::size_t k
 }  // namespace
 
 BandedLU::BandedLU(BandedMatrix&& matrix)
-    : a_(std::move(matrix)), pivot_(a_.size_), row_exponent_(a_.size_), inverse_pivot_(a_.size_) {
+    : a_(std::move(matrix)), pivot_(a_.size_), row_exponent_(a_.size_) {
   assert(!a_.cyclic_);
   const std::size_t n = a_.size_;
   const auto kl = static_cast<std::size_t>(a_.lower_);
@@ -157,7 +156,6 @@ BandedLU::BandedLU(BandedMatrix&& matrix)
       for (std::size_t o = 0; o <= right; ++o) std::swap(u[o], other[o]);
     }
     const double inverse = 1.0 / u[0];
-    inverse_pivot_[k] = inverse;
     for (std::size_t o = 0; o <= right; ++o) growth_ = std::max(growth_, std::abs(u[o]));  // row k of U is final
     for (std::size_t i = 1; i <= below; ++i) {
       double* row = data + (k + i) * w + kl - i;  // row[o] = A(k + i, k + o)
@@ -166,6 +164,7 @@ BandedLU::BandedLU(BandedMatrix&& matrix)
       if (l == 0.0) continue;
       for (std::size_t o = 1; o <= right; ++o) row[o] -= l * u[o];
     }
+    u[0] = inverse;  // solve() multiplies by it; U(k, k) itself is not needed again
   }
 }
 
@@ -175,11 +174,10 @@ void BandedLU::solve(std::span<double> rhs, std::size_t columns) const {
   const auto kl = static_cast<std::size_t>(a_.lower_);
   const auto ku = static_cast<std::size_t>(a_.upper_);
   if (columns == 1) {
-    substitute<1>(a_.data_.data(), n, kl, ku, a_.width_, pivot_.data(), row_exponent_.data(), inverse_pivot_.data(),
-                  rhs.data(), 1);
+    substitute<1>(a_.data_.data(), n, kl, ku, a_.width_, pivot_.data(), row_exponent_.data(), rhs.data(), 1);
   } else {
-    substitute<0>(a_.data_.data(), n, kl, ku, a_.width_, pivot_.data(), row_exponent_.data(), inverse_pivot_.data(),
-                  rhs.data(), columns);
+    substitute<0>(a_.data_.data(), n, kl, ku, a_.width_, pivot_.data(), row_exponent_.data(), rhs.data(),
+                  columns);
   }
 }
 
@@ -191,7 +189,7 @@ double BandedLU::residual_scale(std::size_t first_row, std::size_t last_row) con
   const double* data = a_.data_.data();
   // z = |M^-1| 1 for the elimination form A = M^-1 U, M = L_{n-1} P_{n-1} ... L_0 P_0:
   // apply |L_k^-1| then P_k from the last step to the first (z ends in the original row order).
-  std::vector<double> z(n, 1.0);
+  detail::Vector<double> z(n, 1.0);
   for (std::size_t k = n; k-- > 0;) {
     const std::size_t below = std::min(kl, n - 1 - k);
     for (std::size_t i = 1; i <= below; ++i) z[k + i] += std::abs(data[(k + i) * w + kl - i]) * z[k];

@@ -168,8 +168,9 @@ CollocationSystem build_system(const Problem& problem) {
   with_fixed_degree(n, [&]<int Degree>() {
     std::array<double, max_degree + 1> N;
     SpanReciprocals inverse{};
+    std::size_t cached_span = system.knots.size();
     for_each_row(problem, [&](std::size_t row, const Row& r) {
-    span_reciprocals<Degree>(system.knots, n, r.span, inverse);
+    update_span_reciprocals<Degree>(system.knots, n, r.span, cached_span, inverse);
     basis_functions<Degree>(system.knots, n, r.span, inverse, r.t, r.order, N);
     const std::size_t first = r.span - static_cast<std::size_t>(n);
     for (int k = 0; k <= n; ++k) {

@@ -88,10 +88,7 @@ void evaluate_samples(const EvaluationJob& job, std::span<const double> t, std::
     }
     const std::size_t j = find_span(knots, n, x, hint);
     hint = j;
-    if (j != cached_span) {
-      span_reciprocals<FixedDegree>(knots, n, j, inverse);
-      cached_span = j;
-    }
+    update_span_reciprocals<FixedDegree>(knots, n, j, cached_span, inverse);
     basis_functions<FixedDegree>(knots, n, j, inverse, x, job.order, N);
     const double* cj = job.coefficients + (j - first_span) * d;
     for (std::size_t k = 0; k < d; ++k) {

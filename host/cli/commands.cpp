@@ -23,12 +23,6 @@ constexpr std::size_t chunk_samples = 1 << 16;
 
 Error usage(const std::string& message) { return Error(ErrorKind::parameter, message); }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorKind::data, path + ": cannot open: " + std::strerror(errno));
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 Boundary boundary_for(const SplineSource& source, int degree) {
   if (source.boundary) return parse_boundary(*source.boundary);
   if (degree % 2 == 0 && degree >= 1 && degree <= max_degree) {  // out of range: the core says so
@@ -88,7 +82,7 @@ Spline load_spline(const SplineSource& source) {
   if (!source.spline_file.empty()) {
     if (!source.input.empty()) throw usage("give either INPUT or --spline FILE, not both");
     if (source.degree || source.boundary) throw usage("--degree and --bc apply to INPUT points, not to --spline");
-    return spline_from_json(source.spline_file, read_text(source.spline_file));
+    return spline_from_json(source.spline_file, read_file(source.spline_file));
   }
   if (source.input.empty()) throw usage("no input: give a points file (INPUT) or --spline FILE.json");
   const int degree = source.degree.value_or(3);

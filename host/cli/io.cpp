@@ -16,13 +16,27 @@ namespace {
 
 Error data_error(const std::string& message) { return Error(ErrorKind::data, message); }
 
+}  // namespace
+
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw data_error(path + ": cannot open: " + std::strerror(errno));
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size >= 0) {  // a regular file: one read
+    text.resize(static_cast<std::size_t>(size));
+    in.seekg(0, std::ios::beg);
+    in.read(text.data(), size);
+  } else {  // a pipe
+    in.clear();
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   if (in.bad()) throw data_error(path + ": read failed: " + std::strerror(errno));
   return text;
 }
+
+namespace {
 
 bool has_extension(const std::string& path, std::string_view extension) {
   if (path.size() < extension.size()) return false;
@@ -139,7 +153,8 @@ PointTable read_text_points(const std::string& path) {
 }
 
 PointTable read_npy_points(const std::string& path) {
-  const NpyArray array = read_npy(path, read_file(path));
+  const std::string bytes = read_file(path);
+  const NpyView array = read_npy(path, bytes);
   if (array.shape.size() != 2 || array.shape[1] < 2) {
     throw data_error(path + ": shape " + describe_shape(array.shape) +
                      " is not (points, 1 + dimension) with dimension >= 1");
@@ -153,9 +168,8 @@ PointTable read_npy_points(const std::string& path) {
   table.t.resize(rows);
   table.values.resize(rows * table.dimension);
   for (std::size_t i = 0; i < rows; ++i) {
-    table.t[i] = array.data[i * columns];
-    std::copy_n(array.data.begin() + static_cast<std::ptrdiff_t>(i * columns + 1), table.dimension,
-                table.values.begin() + static_cast<std::ptrdiff_t>(i * table.dimension));
+    table.t[i] = array.at(i * columns);
+    for (std::size_t k = 0; k < table.dimension; ++k) table.values[i * table.dimension + k] = array.at(i * columns + 1 + k);
   }
   return table;
 }

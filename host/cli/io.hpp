@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "bspline/detail/memory.hpp"
 #include "bspline/error.hpp"
 #include "bspline/interpolate.hpp"
 
@@ -14,8 +15,8 @@ namespace bspline::cli {
 // Points read from a file: rows t, v1..vd.
 struct PointTable {
   std::string path;
-  std::vector<double> t;
-  std::vector<double> values;        // row-major, t.size() rows of `dimension` values
+  detail::Vector<double> t;
+  detail::Vector<double> values;     // row-major, t.size() rows of `dimension` values
   std::size_t dimension = 0;
   std::vector<std::size_t> lines;    // source line of each row (text files; empty for .npy)
 
@@ -34,6 +35,9 @@ std::vector<double> read_sample_positions(const std::string& path);
 
 // Re-throws a core Error about row `index` of the table with the row's location in front.
 [[noreturn]] void rethrow_located(const Error& error, const PointTable& table);
+
+// The whole content of a file (or pipe). Throws Error(data) naming the file.
+std::string read_file(const std::string& path);
 
 // Parses a whole string as a double (leading '+' allowed); false if it is not one.
 bool parse_double(std::string_view text, double& value);

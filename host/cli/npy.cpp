@@ -76,7 +76,7 @@ std::string describe_shape(const std::vector<std::size_t>& shape) {
   return text + ")";
 }
 
-NpyArray read_npy(const std::string& path, std::string_view bytes) {
+NpyView read_npy(const std::string& path, std::string_view bytes) {
   static constexpr char magic[] = "\x93NUMPY";
   if (bytes.size() < 10 || bytes.substr(0, 6) != std::string_view(magic, 6)) {
     throw npy_error(path, "missing the \\x93NUMPY magic");
@@ -108,8 +108,10 @@ NpyArray read_npy(const std::string& path, std::string_view bytes) {
   const std::string_view shape_text = dict_value(header, "shape", path);
   if (shape_text.empty() || shape_text.front() != '(') throw npy_error(path, "bad shape " + std::string(shape_text));
 
-  NpyArray array;
+  NpyView array;
   array.shape = parse_shape(shape_text, path);
+  array.fortran_order = order == "True";
+  array.little_endian = little;
   std::size_t count = 1;
   for (std::size_t extent : array.shape) {
     if (extent != 0 && count > std::numeric_limits<std::size_t>::max() / 8 / extent) {
@@ -124,27 +126,18 @@ NpyArray read_npy(const std::string& path, std::string_view bytes) {
                                      std::to_string(count * 8) + " bytes of data, the file has " +
                                      std::to_string(available));
   }
-  std::vector<double> raw(count);
-  std::memcpy(raw.data(), bytes.data() + data_start, count * 8);
-  if (little != (std::endian::native == std::endian::little)) {
-    for (double& v : raw) {
-      std::uint64_t bits;
-      std::memcpy(&bits, &v, 8);
-      bits = __builtin_bswap64(bits);
-      std::memcpy(&v, &bits, 8);
-    }
-  }
-  if (order == "True" && array.shape.size() == 2) {  // Fortran order: transpose into C order
-    const std::size_t rows = array.shape[0];
-    const std::size_t columns = array.shape[1];
-    array.data.resize(count);
-    for (std::size_t i = 0; i < rows; ++i) {
-      for (std::size_t j = 0; j < columns; ++j) array.data[i * columns + j] = raw[j * rows + i];
-    }
-  } else {
-    array.data = std::move(raw);
-  }
+  array.data = bytes.substr(data_start);
   return array;
+}
+
+double NpyView::at(std::size_t index) const {
+  if (fortran_order && shape.size() == 2) {  // C index (i, j) lies at j * rows + i
+    index = (index % shape[1]) * shape[0] + index / shape[1];
+  }
+  std::uint64_t bits;
+  std::memcpy(&bits, data.data() + index * 8, 8);
+  if (little_endian != (std::endian::native == std::endian::little)) bits = __builtin_bswap64(bits);
+  return std::bit_cast<double>(bits);
 }
 
 std::string npy_header(const std::vector<std::size_t>& shape) {

@@ -46,6 +46,29 @@ inline void span_reciprocals(std::span<const double> knots, int runtime_degree, 
   }
 }
 
+// Brings `inverse`, which holds the reciprocals of span `cached`, to span `span`: nothing if
+// it is the same span, a shift and one division per level for the next span (those of
+// consecutive spans overlap), else span_reciprocals(). Updates `cached`. Same values as
+// span_reciprocals() in every case.
+template <int FixedDegree = 0>
+inline void update_span_reciprocals(std::span<const double> knots, int runtime_degree, std::size_t span,
+                                    std::size_t& cached, SpanReciprocals& inverse) {
+  const int degree = FixedDegree > 0 ? FixedDegree : runtime_degree;
+  if (span == cached) return;
+  if (span != cached + 1) {
+    span_reciprocals<FixedDegree>(knots, degree, span, inverse);
+    cached = span;
+    return;
+  }
+  const double* lambda = knots.data() + span;
+  double* level = inverse.data();
+  for (int p = 1; p <= degree; level += p, ++p) {
+    for (int r = 0; r + 1 < p; ++r) level[r] = level[r + 1];
+    level[p - 1] = 1.0 / (lambda[p] - lambda[0]);
+  }
+  cached = span;
+}
+
 // Writes N_{j-n}^n(t) .. N_j^n(t) (order = 0) or their derivatives of the given order into
 // out[0..n], for j = span and that span's reciprocals. The triangle climbs from N_j^0 = 1 one
 // degree at a time; the first n - order levels use the value recurrence (seed step 2),
