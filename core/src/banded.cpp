@@ -66,50 +66,87 @@ int binary_exponent(double x) {
   return e;
 }
 
-// Forward and back substitution with the factors; FixedColumns > 0 lets the compiler unroll
-// the common one-column case.
+// The steps of forward and back substitution with the factors, shared by solve() and by the
+// factorization, which eliminates its first right-hand side as it goes. FixedColumns > 0 lets
+// the compiler unroll the common one-column case.
 template <std::size_t FixedColumns>
-void substitute(const double* data, std::size_t n, std::size_t kl, std::size_t ku, std::size_t w,
-                const std::uint8_t* pivot, const std::int16_t* row_exponent, double* b, std::size_t runtime_columns) {
-  const std::size_t columns = FixedColumns > 0 ? FixedColumns : runtime_columns;
+struct Substitution {
+  const double* data;
+  std::size_t n, kl, ku, w;
+  const std::uint8_t* pivot;
+  const std::int16_t* row_exponent;
+  double* b;
+  std::size_t runtime_columns;
+
+  std::size_t columns() const { return FixedColumns > 0 ? FixedColumns : runtime_columns; }
+
   // Row r's right-hand side is equilibrated like row r of A, just before step r - kl uses it.
-  auto equilibrate = [&](std::size_t r) {
+  void equilibrate(std::size_t r) const {
     if (row_exponent[r] == 0) return;
     const double factor = power_of_two(-row_exponent[r]);
-    for (std::size_t j = 0; j < columns; ++j) b[r * columns + j] *= factor;
-  };
-  for (std::size_t r = 0; r < std::min(n, kl); ++r) equilibrate(r);
-  for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t j = 0; j < columns(); ++j) b[r * columns() + j] *= factor;
+  }
+
+  // Step k of forward substitution: needs pivot[k] and the multipliers of column k.
+  void forward_step(std::size_t k) const {
+    const std::size_t c = columns();
+    if (k == 0) {
+      for (std::size_t r = 0; r < std::min(n, kl); ++r) equilibrate(r);
+    }
     if (k + kl < n) equilibrate(k + kl);
     const std::size_t p = k + pivot[k];
-    if (p != k) std::swap_ranges(b + k * columns, b + (k + 1) * columns, b + p * columns);
+    if (p != k) std::swap_ranges(b + k * c, b + (k + 1) * c, b + p * c);
     const std::size_t below = std::min(kl, n - 1 - k);
-    const double* bk = b + k * columns;
+    const double* bk = b + k * c;
     for (std::size_t i = 1; i <= below; ++i) {
       const double l = data[(k + i) * w + kl - i];  // L(k + i, k)
-      double* br = b + (k + i) * columns;
-      for (std::size_t j = 0; j < columns; ++j) br[j] -= l * bk[j];
+      double* br = b + (k + i) * c;
+      for (std::size_t j = 0; j < c; ++j) br[j] -= l * bk[j];
     }
   }
+
   // Back substitution sums the far terms first and x_{k+1} last: only that last step lies on
   // the row-to-row dependency chain, which is what bounds the speed here.
-  for (std::size_t k = n; k-- > 0;) {
-    const double* u = data + k * w + kl;  // u[o] = U(k, k + o), u[0] = 1 / U(k, k)
-    const std::size_t right = std::min(kl + ku, n - 1 - k);
-    double* bk = b + k * columns;
-    for (std::size_t j = 0; j < columns; ++j) {
-      double sum = bk[j];
-      for (std::size_t o = right; o >= 2; --o) sum -= u[o] * b[(k + o) * columns + j];
-      if (right >= 1) sum -= u[1] * b[(k + 1) * columns + j];
-      bk[j] = sum * u[0];
+  void back() const {
+    const std::size_t c = columns();
+    for (std::size_t k = n; k-- > 0;) {
+      const double* u = data + k * w + kl;  // u[o] = U(k, k + o), u[0] = 1 / U(k, k)
+      const std::size_t right = std::min(kl + ku, n - 1 - k);
+      double* bk = b + k * c;
+      for (std::size_t j = 0; j < c; ++j) {
+        double sum = bk[j];
+        for (std::size_t o = right; o >= 2; --o) sum -= u[o] * b[(k + o) * c + j];
+        if (right >= 1) sum -= u[1] * b[(k + 1) * c + j];
+        bk[j] = sum * u[0];
+      }
     }
+  }
+};
+
+// Runs f with the Substitution for these columns (unrolled for one).
+template <typename F>
+void with_substitution(const double* data, std::size_t n, std::size_t kl, std::size_t ku, std::size_t w,
+                       const std::uint8_t* pivot, const std::int16_t* row_exponent, double* b, std::size_t columns,
+                       F&& f) {
+  if (columns == 1) {
+    f(Substitution<1>{data, n, kl, ku, w, pivot, row_exponent, b, 1});
+  } else {
+    f(Substitution<0>{data, n, kl, ku, w, pivot, row_exponent, b, columns});
   }
 }
 
 }  // namespace
 
-BandedLU::BandedLU(BandedMatrix&& matrix)
+BandedLU::BandedLU(BandedMatrix&& matrix, std::span<double> rhs, std::size_t columns)
     : a_(std::move(matrix)), pivot_(a_.size_), row_exponent_(a_.size_) {
+  assert(rhs.empty() || rhs.size() == a_.size_ * columns);
+  with_substitution(a_.data_.data(), a_.size_, static_cast<std::size_t>(a_.lower_), static_cast<std::size_t>(a_.upper_),
+                    a_.width_, pivot_.data(), row_exponent_.data(), rhs.data(), columns,
+                    [&](const auto& substitution) { factor(rhs.empty() ? nullptr : &substitution); });
+}
+
+template <typename Substitution>
+void BandedLU::factor(const Substitution* substitution) {
   assert(!a_.cyclic_);
   const std::size_t n = a_.size_;
   const auto kl = static_cast<std::size_t>(a_.lower_);
@@ -165,20 +202,19 @@ BandedLU::BandedLU(BandedMatrix&& matrix)
       for (std::size_t o = 1; o <= right; ++o) row[o] -= l * u[o];
     }
     u[0] = inverse;  // solve() multiplies by it; U(k, k) itself is not needed again
+    if (substitution != nullptr) substitution->forward_step(k);
   }
+  if (substitution != nullptr) substitution->back();
 }
 
 void BandedLU::solve(std::span<double> rhs, std::size_t columns) const {
   const std::size_t n = a_.size_;
   assert(rhs.size() == n * columns);
-  const auto kl = static_cast<std::size_t>(a_.lower_);
-  const auto ku = static_cast<std::size_t>(a_.upper_);
-  if (columns == 1) {
-    substitute<1>(a_.data_.data(), n, kl, ku, a_.width_, pivot_.data(), row_exponent_.data(), rhs.data(), 1);
-  } else {
-    substitute<0>(a_.data_.data(), n, kl, ku, a_.width_, pivot_.data(), row_exponent_.data(), rhs.data(),
-                  columns);
-  }
+  with_substitution(a_.data_.data(), n, static_cast<std::size_t>(a_.lower_), static_cast<std::size_t>(a_.upper_),
+                    a_.width_, pivot_.data(), row_exponent_.data(), rhs.data(), columns, [&](const auto& substitution) {
+                      for (std::size_t k = 0; k < n; ++k) substitution.forward_step(k);
+                      substitution.back();
+                    });
 }
 
 double BandedLU::residual_scale(std::size_t first_row, std::size_t last_row) const {

@@ -90,11 +90,16 @@ struct BandedSolver::Cyclic {
   std::unique_ptr<DenseLU> s;  // Schur complement, or the whole matrix when small
 };
 
-BandedSolver::BandedSolver(BandedMatrix&& a) : size_(a.size()) {
+BandedSolver::BandedSolver(BandedMatrix&& a, std::span<double> rhs, std::size_t columns) : size_(a.size()) {
   if (!a.cyclic()) {
-    band_ = std::make_unique<BandedLU>(std::move(a));
+    band_ = std::make_unique<BandedLU>(std::move(a), rhs, columns);
     return;
   }
+  factor_cyclic(std::move(a));
+  if (!rhs.empty()) solve(rhs, columns);
+}
+
+void BandedSolver::factor_cyclic(BandedMatrix&& a) {
   const std::size_t n = a.size();
   const int kl = a.lower();
   const int ku = a.upper();

@@ -169,21 +169,21 @@ CollocationSystem build_system(const Problem& problem) {
     std::array<double, max_degree + 1> N;
     SpanReciprocals inverse{};
     std::size_t cached_span = system.knots.size();
+    const int degree = Degree > 0 ? Degree : n;  // a constant the loops below unroll on
     for_each_row(problem, [&](std::size_t row, const Row& r) {
-    update_span_reciprocals<Degree>(system.knots, n, r.span, cached_span, inverse);
-    basis_functions<Degree>(system.knots, n, r.span, inverse, r.t, r.order, N);
-    const std::size_t first = r.span - static_cast<std::size_t>(n);
-    for (int k = 0; k <= n; ++k) {
-      const double value = N[static_cast<std::size_t>(k)];
-      if (value == 0.0) continue;  // the structural zeros are exact and lie outside the band
-      // Periodic: coefficient row + k is unknown (row + k - s) mod m; open: unknown first + k.
-      const int offset = problem.periodic
-                             ? k - periodic_shift(n)
-                             : static_cast<int>(static_cast<std::ptrdiff_t>(first + static_cast<std::size_t>(k)) -
-                                                static_cast<std::ptrdiff_t>(row));
-      system.matrix.at(row, offset) = value;
-    }
-    std::copy_n(r.target, d, system.rhs.data() + row * d);
+      update_span_reciprocals<Degree>(system.knots, degree, r.span, cached_span, inverse);
+      basis_functions<Degree>(system.knots, degree, r.span, inverse, r.t, r.order, N);
+      // N[k] multiplies coefficient span - n + k: periodic, unknown (row + k - s) mod m (row's
+      // band offset k - s); open, unknown span - n + k (offset span - n + k - row).
+      const int first_offset = problem.periodic ? -periodic_shift(degree)
+                                                : static_cast<int>(static_cast<std::ptrdiff_t>(r.span - static_cast<std::size_t>(degree)) -
+                                                                   static_cast<std::ptrdiff_t>(row));
+      for (int k = 0; k <= degree; ++k) {
+        const double value = N[static_cast<std::size_t>(k)];
+        if (value == 0.0) continue;  // the structural zeros are exact and lie outside the band
+        system.matrix.at(row, first_offset + k) = value;
+      }
+      std::copy_n(r.target, d, system.rhs.data() + row * d);
     });
   });
   return system;
@@ -250,9 +250,8 @@ Spline interpolate(const Points& points, int degree, const Boundary& boundary) {
   const Problem problem = make_problem(points, degree, boundary);
   CollocationSystem system = build_system(problem);
   const std::size_t d = points.dimension;
-  const BandedSolver solver(std::move(system.matrix));
   detail::Vector<double> x = std::move(system.rhs);
-  solver.solve(x, d);
+  const BandedSolver solver(std::move(system.matrix), x, d);  // x is solved on the way
   // Open systems solve for the coefficients themselves; periodic ones for a shifted subset.
   detail::Vector<double> periodic_coefficients;
   auto coefficients_of = [&](const detail::Vector<double>& unknowns, detail::Vector<double>& storage) -> std::span<const double> {

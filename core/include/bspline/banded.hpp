@@ -55,9 +55,11 @@ class BandedMatrix {
 // LU factors of a (non-cyclic) banded matrix, partial pivoting within the band.
 class BandedLU {
  public:
-  // Factors in place, taking over the matrix storage.
+  // Factors in place, taking over the matrix storage. With a right-hand side (size() rows of
+  // `columns` values), also solves A x = rhs on the way: its forward substitution rides along
+  // the elimination, off the elimination's dependency chain.
   // Throws Error(numerical) when a pivot is zero or negligible against the matrix's scale.
-  explicit BandedLU(BandedMatrix&& matrix);
+  explicit BandedLU(BandedMatrix&& matrix, std::span<double> rhs = {}, std::size_t columns = 1);
 
   std::size_t size() const noexcept { return a_.size_; }
   // Overwrites rhs (size() rows of `columns` values, row-major) with the solution.
@@ -70,6 +72,9 @@ class BandedLU {
   double residual_scale(std::size_t first_row, std::size_t last_row) const;
 
  private:
+  template <typename Substitution>
+  void factor(const Substitution* substitution);
+
   BandedMatrix a_;
   // a_ holds L below the diagonal, U above it and 1 / U(k, k) on it.
   detail::Vector<std::uint8_t> pivot_;         // row swapped with row k is k + pivot_[k] (<= lower)
@@ -81,7 +86,8 @@ class BandedLU {
 // sides. Throws Error(numerical) when A is singular to working precision.
 class BandedSolver {
  public:
-  explicit BandedSolver(BandedMatrix&& matrix);
+  // Factors; with a right-hand side, also solves A x = rhs (in place) on the way.
+  explicit BandedSolver(BandedMatrix&& matrix, std::span<double> rhs = {}, std::size_t columns = 1);
   BandedSolver(BandedSolver&&) noexcept;
   BandedSolver& operator=(BandedSolver&&) noexcept;
   ~BandedSolver();
@@ -95,6 +101,7 @@ class BandedSolver {
 
  private:
   struct Cyclic;  // the bordered factors of a cyclic matrix
+  void factor_cyclic(BandedMatrix&& matrix);
   std::size_t size_;
   std::unique_ptr<BandedLU> band_;  // a plain matrix, or A11 of a cyclic one
   std::unique_ptr<Cyclic> cyclic_;

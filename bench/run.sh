@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The performance figures of the README, side by side with SciPy in one run:
+#   bash bench/run.sh [BUILD_DIR]     (default build/, configured with -DCMAKE_BUILD_TYPE=Release)
+# Needs python3-scipy (Debian) for /usr/bin/python3. Single thread on both sides.
+set -euo pipefail
+build=${1:-build}
+here=$(cd "$(dirname "$0")" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+# Older OpenBLAS needs these on some processors; they slow a current one: unset for the
+# SciPy timings only, and keep BLAS to one thread like our side.
+py() { env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 /usr/bin/python3 "$@"; }
+best_of_3() {  # wall seconds of the fastest of three runs of "$@"
+  local best=""
+  for _ in 1 2 3; do
+    local start end
+    start=$(date +%s.%N); "$@" >/dev/null; end=$(date +%s.%N)
+    best=$(echo "$start $end $best" | awk '{t = $2 - $1; if ($3 == "" || t < $3) print t; else print $3}')
+  done
+  echo "$best"
+}
+
+echo "== machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(uname -r)"
+echo "== bspline core (bench_core)"
+"$build/bench/bench_core" 1000000
+echo "== SciPy"
+py "$here/scipy_bench.py" 1000000
+
+echo "== end to end: 10,000,000 samples of an m = 1e6 natural cubic to .f32"
+py "$here/scipy_bench.py" --points 1000000 "$work/pts.npy"
+ours=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 -o "$work/ours.f32")
+theirs=$(best_of_3 py "$here/scipy_bench.py" --job "$work/pts.npy" 10000000 "$work/scipy.f32")
+echo "bspline sample   ${ours} s"
+echo "SciPy job        ${theirs} s   (python3 start-up, np.load, make_interp_spline, evaluate, tofile)"
+echo "speed-up         $(echo "$ours $theirs" | awk '{printf "%.2fx", $2 / $1}')"
+if cmp -s "$work/ours.f32" "$work/scipy.f32"; then
+  echo "outputs          identical, bit for bit"
+else
+  py -c "import numpy as np, sys; a = np.fromfile(sys.argv[1], np.float32); b = np.fromfile(sys.argv[2], np.float32); print('outputs          max |difference| =', float(np.abs(a.astype(float) - b).max()))" "$work/ours.f32" "$work/scipy.f32"
+fi
