@@ -93,7 +93,8 @@ int main(int argc, char** argv) {
 
   std::printf("bspline core, single thread, m = %zu natural cubic\n", m);
   std::printf("fit            %10.4f s\n", fit);
-  std::printf("sorted eval    %10.4f s  %8.1f Msamples/s  (%zu samples)\n", sorted, sorted_count / sorted / 1e6, sorted_count);
+  std::printf("sorted eval    %10.4f s  %8.1f Msamples/s  (%zu samples)\n", sorted, sorted_count / sorted / 1e6,
+              sorted_count);
   std::printf("random eval    %10.4f s  %8.1f Msamples/s  (%zu samples)\n", unsorted, m / unsorted / 1e6, m);
   std::printf("checksum       %.17g %.17g\n", y[sorted_count / 3], z[m / 2]);
   if (argc <= 2 || std::strcmp(argv[2], "--no-memory") != 0) {

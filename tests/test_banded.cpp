@@ -31,7 +31,8 @@ void expect_solves_like_dense(BandedMatrix a, std::size_t columns, double tolera
   const std::vector<double> reference = oracle::dense_solve(dense, b, n, columns);
   std::vector<double> x = b;
   solve_banded(std::move(a), x, columns);
-  for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], reference[i], tolerance * (1 + std::abs(reference[i]))) << i;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    EXPECT_NEAR(x[i], reference[i], tolerance * (1 + std::abs(reference[i]))) << i;
 }
 
 }  // namespace

@@ -50,7 +50,8 @@ TEST(Basis, MatchesNaiveRecursionAndSumsToOne) {
       const std::vector<double> values = basis(knots, n, j, x);
       double sum = 0.0;
       for (int r = 0; r <= n; ++r) {
-        const double reference = oracle::cox_de_boor(knots, j - static_cast<std::size_t>(n) + static_cast<std::size_t>(r), n, x);
+        const double reference =
+            oracle::cox_de_boor(knots, j - static_cast<std::size_t>(n) + static_cast<std::size_t>(r), n, x);
         EXPECT_NEAR(values[static_cast<std::size_t>(r)], reference, 1e-13) << "n=" << n << " t=" << x;
         EXPECT_GE(values[static_cast<std::size_t>(r)], 0.0);
         sum += values[static_cast<std::size_t>(r)];
@@ -84,7 +85,8 @@ TEST(Basis, DerivativesMatchRecursionAndFiniteDifferences) {
         const std::vector<double> down = basis(knots, n, j, x - h, k - 1);
         for (std::size_t r = 0; r < w; ++r) {
           const double fd = (up[r] - down[r]) / (2 * h);
-          EXPECT_NEAR(all[static_cast<std::size_t>(k) * w + r], fd, 1e-5 * (1 + std::abs(fd))) << "n=" << n << " k=" << k;
+          EXPECT_NEAR(all[static_cast<std::size_t>(k) * w + r], fd, 1e-5 * (1 + std::abs(fd)))
+              << "n=" << n << " k=" << k;
         }
       }
     }

@@ -33,7 +33,8 @@ TEST(Boundary, ParsesTheSpecForms) {
 }
 
 TEST(Boundary, TextRoundTrips) {
-  for (const char* spec : {"natural", "periodic", "L1=0.5 R1=-2", "L1=1,0,0 R1=0,1,0", "L2=0.10000000000000001 R3=1e-300"}) {
+  for (const char* spec :
+       {"natural", "periodic", "L1=0.5 R1=-2", "L1=1,0,0 R1=0,1,0", "L2=0.10000000000000001 R3=1e-300"}) {
     const Boundary b = parse_boundary(spec);
     EXPECT_EQ(parse_boundary(to_string(b)), b) << spec;
   }
@@ -62,14 +63,19 @@ TEST(Boundary, NaturalResolvesByDegree) {
   EXPECT_EQ(quintic[0].order, 3);
   EXPECT_EQ(quintic[1].order, 4);
   EXPECT_EQ(quintic[2].end, End::right);
-  EXPECT_NE(parameter_error([] { resolve_conditions(Boundary::natural(), 4, 1); }).find("odd degree"), std::string::npos);
+  EXPECT_NE(parameter_error([] { resolve_conditions(Boundary::natural(), 4, 1); }).find("odd degree"),
+            std::string::npos);
 }
 
 TEST(Boundary, ExplicitConditionsAreChecked) {
-  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0"), 3, 1); }).find("exactly 2"), std::string::npos);
-  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0 L1=2"), 3, 1); }).find("given twice"), std::string::npos);
-  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0 R4=2"), 3, 1); }).find("1..3"), std::string::npos);
-  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0,1 R1=2"), 3, 3); }).find("2 components"), std::string::npos);
+  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0"), 3, 1); }).find("exactly 2"),
+            std::string::npos);
+  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0 L1=2"), 3, 1); }).find("given twice"),
+            std::string::npos);
+  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0 R4=2"), 3, 1); }).find("1..3"),
+            std::string::npos);
+  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0,1 R1=2"), 3, 3); }).find("2 components"),
+            std::string::npos);
   // One value serves every component; the result is sorted left first, by order.
   const auto resolved = resolve_conditions(parse_boundary("R1=2 L2=1 L1=0,1,2"), 4, 3);
   ASSERT_EQ(resolved.size(), 3u);

@@ -25,7 +25,8 @@ struct Result {
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("bspline_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = fs::temp_directory_path() /
+           ("bspline_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     write("seed.csv", "t,p\n0,1\n2,2\n4,2.5\n6,1.5\n8,0.5\n10,0.25\n12,0\n");
@@ -33,7 +34,9 @@ class Cli : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  void write(const std::string& name, const std::string& content) const { std::ofstream(path(name), std::ios::binary) << content; }
+  void write(const std::string& name, const std::string& content) const {
+    std::ofstream(path(name), std::ios::binary) << content;
+  }
   std::string read(const std::string& name) const {
     std::ifstream in(path(name), std::ios::binary);
     std::stringstream s;
@@ -104,7 +107,9 @@ TEST_F(Cli, SampleCsvOnStdout) {
 TEST_F(Cli, FitThenSampleTheSplineFile) {
   ASSERT_EQ(run("fit seed.csv -o s.json").code, 0);
   const std::string json = read("s.json");
-  EXPECT_EQ(json.rfind("{\"degree\":3,\"dimension\":1,\"domain\":[0,12],\"boundary\":\"natural\",\"periodic\":false,", 0), 0u) << json;
+  EXPECT_EQ(
+      json.rfind("{\"degree\":3,\"dimension\":1,\"domain\":[0,12],\"boundary\":\"natural\",\"periodic\":false,", 0), 0u)
+      << json;
   const Result direct = run("sample seed.csv --count 101 --derivative 1");
   const Result via_file = run("sample --spline s.json --count 101 --derivative 1");
   ASSERT_EQ(via_file.code, 0) << via_file.err;
@@ -187,7 +192,8 @@ TEST_F(Cli, BadInputExitsOneAndWritesNothing) {
   write("one.csv", "0,1\n");
   expect_failure("fit one.csv -o s.json", 1, "at least 2 points");
   expect_failure("sample seed.csv --count 5 --bc periodic -o out.csv", 1, "periodic interpolation needs p[6] = p[0]");
-  expect_failure("sample seed.csv --count 5 --range 0:13 --extrapolate error -o out.csv", 1, "t = 13 is outside the domain [0, 12]");
+  expect_failure("sample seed.csv --count 5 --range 0:13 --extrapolate error -o out.csv", 1,
+                 "t = 13 is outside the domain [0, 12]");
   write("at.txt", "1\nfoo\n");
   expect_failure("sample seed.csv --at at.txt -o out.csv", 1, "at.txt:2: 'foo' is not a number");
   write("bad.json", "{\"degree\": 3");

@@ -11,9 +11,7 @@ using namespace bspline;
 
 namespace {
 
-Points points_of(const std::vector<double>& t, const std::vector<double>& p, std::size_t d = 1) {
-  return {t, p, d};
-}
+Points points_of(const std::vector<double>& t, const std::vector<double>& p, std::size_t d = 1) { return {t, p, d}; }
 
 double max_abs(const std::vector<double>& v) {
   double m = 0.0;
@@ -75,7 +73,8 @@ TEST(Interpolate, SeedSystem) {
   expected[8 * 9 + 6] = 0.25, expected[8 * 9 + 7] = -0.5, expected[8 * 9 + 8] = 0.25;
   const std::vector<double> a = system.matrix.to_dense();
   for (std::size_t k = 0; k < 81; ++k) EXPECT_NEAR(a[k], expected[k], 1e-16) << "A(" << k / 9 << "," << k % 9 << ")";
-  EXPECT_EQ(std::vector<double>(system.rhs.begin(), system.rhs.end()), (std::vector<double>{0, 1, 2, 2.5, 1.5, 0.5, 0.25, 0, 0}));
+  EXPECT_EQ(std::vector<double>(system.rhs.begin(), system.rhs.end()),
+            (std::vector<double>{0, 1, 2, 2.5, 1.5, 0.5, 0.25, 0, 0}));
 }
 
 TEST(Interpolate, SeedCoefficientsAndValue) {
@@ -102,7 +101,8 @@ TEST(Interpolate, BandedSolutionEqualsDenseSolveOfTheSameSystem) {
       if (kind == 2 && degree % 2 == 0) continue;  // even periodic: see PeriodicEvenDegree
       CollocationSystem system = assemble(points_of(t, p, d), degree, b);
       const std::size_t size = system.matrix.size();
-      const std::vector<double> reference = oracle::dense_solve(system.matrix.to_dense(), std::vector<double>(system.rhs.begin(), system.rhs.end()), size, d);
+      const std::vector<double> reference = oracle::dense_solve(
+          system.matrix.to_dense(), std::vector<double>(system.rhs.begin(), system.rhs.end()), size, d);
       const Spline s = interpolate(points_of(t, p, d), degree, b);
       for (std::size_t q = 0; q < size; ++q) {
         const std::size_t j = (q + system.shift) % size;  // unknown q is coefficient j
@@ -121,7 +121,8 @@ TEST(Interpolate, ResidualsUpToHundredThousandPoints) {
       const std::vector<double> t = oracle::irregular_t(count, static_cast<unsigned>(count) + 3u, -7.0, 0.01);
       const std::vector<double> p = oracle::random_values(count, static_cast<unsigned>(count) + 4u, 100.0);
       const Boundary b = degree % 2 == 1 ? Boundary::natural() : clamped_for(degree, 1);
-      if (degree % 2 == 1 && count < static_cast<std::size_t>(degree + 1) / 2) continue;  // see NaturalNeedsEnoughPoints
+      if (degree % 2 == 1 && count < static_cast<std::size_t>(degree + 1) / 2)
+        continue;  // see NaturalNeedsEnoughPoints
       const Spline s = interpolate(points_of(t, p), degree, b);
       EXPECT_LE(residual(s, t, p), 1e-12) << "m+1=" << count << " degree " << degree;
       if (count >= 3 && degree % 2 == 1) {
@@ -206,7 +207,8 @@ TEST(Interpolate, PeriodicEvenDegree) {
   std::vector<double> uniform(9);
   for (std::size_t i = 0; i < 9; ++i) uniform[i] = static_cast<double>(i);
   const std::vector<double> q = closed(oracle::random_values(9, 10), 1);
-  const std::string message = error_of([&] { interpolate(points_of(uniform, q), 2, Boundary::periodic()); }, ErrorKind::data);
+  const std::string message =
+      error_of([&] { interpolate(points_of(uniform, q), 2, Boundary::periodic()); }, ErrorKind::data);
   EXPECT_NE(message.find("singular"), std::string::npos) << message;
 }
 
@@ -234,7 +236,8 @@ TEST(Interpolate, PeriodicEvenDegreeNeedsAnOddNumberOfIntervals) {
     }
     const std::vector<double> t = oracle::irregular_t(11, 3);  // m = 10
     const std::vector<double> p = closed(oracle::random_values(11, 4), 1);
-    const std::string m = error_of([&] { interpolate(points_of(t, p), degree, Boundary::periodic()); }, ErrorKind::data);
+    const std::string m =
+        error_of([&] { interpolate(points_of(t, p), degree, Boundary::periodic()); }, ErrorKind::data);
     EXPECT_NE(m.find("singular when the number of intervals is even (here 10)"), std::string::npos) << m;
   }
 }
@@ -272,24 +275,30 @@ TEST(Interpolate, BadInputIsRejectedWithItsIndexAndValue) {
   const std::vector<double> p = {1, 2, 3, 4};
   auto data_error = [](auto&& call) { return error_of(call, ErrorKind::data); };
   auto parameter_error = [](auto&& call) { return error_of(call, ErrorKind::parameter); };
-  EXPECT_NE(data_error([] { interpolate({std::vector<double>{0.0}, std::vector<double>{1.0}, 1}); }).find("at least 2 points"), std::string::npos);
+  EXPECT_NE(data_error([] {
+              interpolate({std::vector<double>{0.0}, std::vector<double>{1.0}, 1});
+            }).find("at least 2 points"),
+            std::string::npos);
   const std::vector<double> repeated = {0, 1, 1, 3};
   std::string m = data_error([&] { interpolate(points_of(repeated, p)); });
   EXPECT_NE(m.find("t[2] = 1 is not greater than t[1] = 1"), std::string::npos) << m;
   const std::vector<double> decreasing = {0, 2, 1, 3};
   EXPECT_NE(data_error([&] { interpolate(points_of(decreasing, p)); }).find("t[2] = 1"), std::string::npos);
   const std::vector<double> infinite = {0, 1, INFINITY, 3};
-  EXPECT_NE(data_error([&] { interpolate(points_of(infinite, p)); }).find("t[2] = inf is not finite"), std::string::npos);
+  EXPECT_NE(data_error([&] { interpolate(points_of(infinite, p)); }).find("t[2] = inf is not finite"),
+            std::string::npos);
   const std::vector<double> nan_p = {1, NAN, 3, 4};
   EXPECT_NE(data_error([&] { interpolate(points_of(t, nan_p)); }).find("p[1] = nan is not finite"), std::string::npos);
   const std::vector<double> nan_2d = {1, 1, 2, 2, 3, NAN, 4, 4};
   EXPECT_NE(data_error([&] { interpolate(points_of(t, nan_2d, 2)); }).find("p[2][1] = nan"), std::string::npos);
   const std::vector<double> short_p = {1, 2, 3};
   EXPECT_NE(data_error([&] { interpolate(points_of(t, short_p)); }).find("need 4 values, got 3"), std::string::npos);
-  EXPECT_NE(parameter_error([&] { interpolate(points_of(t, p), 0); }).find("degree 0 is out of range 1..15"), std::string::npos);
+  EXPECT_NE(parameter_error([&] { interpolate(points_of(t, p), 0); }).find("degree 0 is out of range 1..15"),
+            std::string::npos);
   EXPECT_NE(parameter_error([&] { interpolate(points_of(t, p), 16); }).find("degree 16"), std::string::npos);
   EXPECT_NE(parameter_error([&] { interpolate(points_of(t, p), 2); }).find("odd degree"), std::string::npos);
-  EXPECT_NE(parameter_error([&] { interpolate(points_of(t, p), 3, parse_boundary("L1=0")); }).find("exactly 2"), std::string::npos);
+  EXPECT_NE(parameter_error([&] { interpolate(points_of(t, p), 3, parse_boundary("L1=0")); }).find("exactly 2"),
+            std::string::npos);
   m = data_error([&] { interpolate(points_of(t, p), 3, Boundary::periodic()); });
   EXPECT_NE(m.find("p[3] = p[0]"), std::string::npos) << m;
   const std::vector<double> huge = {-1e308, 0, 1e308, 1.5e308};

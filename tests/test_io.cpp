@@ -88,7 +88,8 @@ TEST(Io, NpyPointsInCAndFortranOrder) {
   std::string header = npy_header({3, 2});
   header.replace(header.find("False"), 5, "True ");
   const std::vector<double> columns = {0, 1, 2, 1, 2, 4};
-  const PointTable f = read_points(temp_file("f.npy", header + std::string(reinterpret_cast<const char*>(columns.data()), 48)));
+  const PointTable f =
+      read_points(temp_file("f.npy", header + std::string(reinterpret_cast<const char*>(columns.data()), 48)));
   EXPECT_EQ(as_vector(f.t), as_vector(c.t));
   EXPECT_EQ(as_vector(f.values), as_vector(c.values));
   EXPECT_EQ(npy_header({3, 2}).size() % 64, 0u);
@@ -129,9 +130,14 @@ TEST(Io, SplineJsonRoundTripsBitForBit) {
     EXPECT_TRUE(std::equal(s.coefficients().begin(), s.coefficients().end(), back.coefficients().begin(),
                            back.coefficients().end()));
   }
-  const Spline seed = interpolate({std::vector<double>{0, 2, 4, 6, 8, 10, 12}, std::vector<double>{1, 2, 2.5, 1.5, 0.5, 0.25, 0}, 1});
+  const Spline seed =
+      interpolate({std::vector<double>{0, 2, 4, 6, 8, 10, 12}, std::vector<double>{1, 2, 2.5, 1.5, 0.5, 0.25, 0}, 1});
   const std::string text = spline_to_json(seed);
-  EXPECT_EQ(text.rfind("{\"degree\":3,\"dimension\":1,\"domain\":[0,12],\"boundary\":\"natural\",\"periodic\":false,\"knots\":[-6,-4,", 0), 0u) << text;
+  EXPECT_EQ(text.rfind("{\"degree\":3,\"dimension\":1,\"domain\":[0,12],\"boundary\":\"natural\",\"periodic\":false,"
+                       "\"knots\":[-6,-4,",
+                       0),
+            0u)
+      << text;
   // 17 significant digits: c_0 = -47/1560 = -0.0301282051282051282...
   const std::size_t c0 = text.find("\"coefficients\":[[") + 17;
   const std::string first = text.substr(c0, text.find(']', c0) - c0);
@@ -145,15 +151,21 @@ TEST(Io, SplineJsonErrors) {
   m = data_error([] { spline_from_json("s.json", "{\"degree\":3}"); });
   EXPECT_NE(m.find("missing key \"dimension\""), std::string::npos) << m;
   m = data_error([] {
-    spline_from_json("s.json", R"({"degree":1,"dimension":1,"domain":[0,1],"boundary":"natural","periodic":false,"knots":[-1,0,1,"x"],"coefficients":[[0],[1]]})");
+    spline_from_json(
+        "s.json",
+        R"({"degree":1,"dimension":1,"domain":[0,1],"boundary":"natural","periodic":false,"knots":[-1,0,1,"x"],"coefficients":[[0],[1]]})");
   });
   EXPECT_NE(m.find("\"knots\"[3] is a string"), std::string::npos) << m;
   m = data_error([] {
-    spline_from_json("s.json", R"({"degree":1,"dimension":1,"domain":[0,1],"boundary":"natural","periodic":false,"knots":[-1,0,1,2],"coefficients":[[0]]})");
+    spline_from_json(
+        "s.json",
+        R"({"degree":1,"dimension":1,"domain":[0,1],"boundary":"natural","periodic":false,"knots":[-1,0,1,2],"coefficients":[[0]]})");
   });
   EXPECT_NE(m.find("need 2 coefficients"), std::string::npos) << m;
   m = data_error([] {
-    spline_from_json("s.json", R"({"degree":1,"dimension":1,"domain":[0,5],"boundary":"natural","periodic":false,"knots":[-1,0,1,2],"coefficients":[[0],[1]]})");
+    spline_from_json(
+        "s.json",
+        R"({"degree":1,"dimension":1,"domain":[0,5],"boundary":"natural","periodic":false,"knots":[-1,0,1,2],"coefficients":[[0],[1]]})");
   });
   EXPECT_NE(m.find("\"domain\""), std::string::npos) << m;
 }

@@ -21,7 +21,8 @@ double naive_value(const Spline& s, double t) {
   const double x = t == s.domain_end() ? std::nextafter(t, -INFINITY) : t;
   const std::vector<double> knots(s.knots().begin(), s.knots().end());
   double sum = 0.0;
-  for (std::size_t j = 0; j < s.coefficient_count(); ++j) sum += s.coefficients()[j] * oracle::cox_de_boor(knots, j, s.degree(), x);
+  for (std::size_t j = 0; j < s.coefficient_count(); ++j)
+    sum += s.coefficients()[j] * oracle::cox_de_boor(knots, j, s.degree(), x);
   return sum;
 }
 
@@ -41,7 +42,8 @@ TEST(Spline, SortedUnsortedAndSingleAgree) {
   const std::vector<double> p = oracle::random_values(500 * 3, 15);
   const Spline s = interpolate({t, p, 3}, 5, Boundary::natural());
   std::vector<double> x(4000);
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] = t.front() - 2 + (t.back() - t.front() + 4) * static_cast<double>(i) / 3999.0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    x[i] = t.front() - 2 + (t.back() - t.front() + 4) * static_cast<double>(i) / 3999.0;
   std::vector<double> shuffled = x;
   std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937_64(3));
   for (int order : {0, 1, 2, 5, 6}) {
@@ -90,7 +92,8 @@ TEST(Spline, ExtrapolationModes) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::domain);
     EXPECT_EQ(e.index(), 1u);
-    EXPECT_NE(std::string(e.what()).find("t = 12.5 (sample 1) is outside the domain [0, 12]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("t = 12.5 (sample 1) is outside the domain [0, 12]"), std::string::npos)
+        << e.what();
   }
   EXPECT_EQ(out, (std::vector<double>{-1.0, -1.0, -1.0}));  // nothing written
   EXPECT_THROW(s.evaluate(13.0, 0, Extrapolation::periodic), Error);
@@ -128,5 +131,7 @@ TEST(Spline, ConstructorRejectsInconsistentParts) {
                                       Boundary::periodic());
   std::vector<double> pc(periodic.coefficients().begin(), periodic.coefficients().end());
   pc.back() += 1.0;
-  EXPECT_THROW(Spline(3, 1, std::vector<double>(periodic.knots().begin(), periodic.knots().end()), pc, Boundary::periodic()), Error);
+  EXPECT_THROW(
+      Spline(3, 1, std::vector<double>(periodic.knots().begin(), periodic.knots().end()), pc, Boundary::periodic()),
+      Error);
 }

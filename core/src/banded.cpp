@@ -4,8 +4,8 @@
 #include <bit>
 #include <cassert>
 #include <cmath>
-#include <optional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 

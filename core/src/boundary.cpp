@@ -39,12 +39,9 @@ EndCondition parse_item(std::string_view item) {
   const std::size_t equals = item.find('=');
   if (equals == std::string_view::npos) throw bad_spec(quoted + ": missing '=<value>'");
   const std::string_view order_text = item.substr(1, equals - 1);
-  const auto [ptr, ec] = std::from_chars(order_text.data(), order_text.data() + order_text.size(),
-                                         condition.order);
-  if (order_text.empty() || ec != std::errc() || ptr != order_text.data() + order_text.size() ||
-      condition.order < 1) {
-    throw bad_spec(quoted + ": the derivative order '" + std::string(order_text) +
-                   "' is not an integer >= 1");
+  const auto [ptr, ec] = std::from_chars(order_text.data(), order_text.data() + order_text.size(), condition.order);
+  if (order_text.empty() || ec != std::errc() || ptr != order_text.data() + order_text.size() || condition.order < 1) {
+    throw bad_spec(quoted + ": the derivative order '" + std::string(order_text) + "' is not an integer >= 1");
   }
   std::string_view values = item.substr(equals + 1);
   for (;;) {
@@ -71,7 +68,8 @@ Boundary parse_boundary(std::string_view spec) {
     items.push_back(spec.substr(i, j - i));
     i = j;
   }
-  if (items.empty()) throw bad_spec("boundary conditions: empty specification (use natural, periodic or L<order>=<value> items)");
+  if (items.empty())
+    throw bad_spec("boundary conditions: empty specification (use natural, periodic or L<order>=<value> items)");
   if (items.size() == 1 && (items[0] == "natural" || items[0] == "periodic")) {
     return items[0] == "natural" ? Boundary::natural() : Boundary::periodic();
   }
@@ -106,8 +104,7 @@ std::string to_string(const Boundary& boundary) {
   return text;
 }
 
-std::vector<EndCondition> resolve_conditions(const Boundary& boundary, int degree,
-                                             std::size_t dimension) {
+std::vector<EndCondition> resolve_conditions(const Boundary& boundary, int degree, std::size_t dimension) {
   const std::string degree_text = "degree " + std::to_string(degree);
   std::vector<EndCondition> resolved;
   switch (boundary.kind) {
@@ -117,8 +114,8 @@ std::vector<EndCondition> resolve_conditions(const Boundary& boundary, int degre
       if (degree % 2 == 0) {
         throw Error(ErrorKind::parameter,
                     "natural end conditions need an odd degree (n = 2k - 1 sets derivatives k..n-1 "
-                    "to zero at both ends); " + degree_text +
-                        " needs " + std::to_string(degree - 1) +
+                    "to zero at both ends); " +
+                        degree_text + " needs " + std::to_string(degree - 1) +
                         " explicit conditions (e.g. --bc \"L1=0\") or periodic");
       }
       const int k = (degree + 1) / 2;
@@ -133,10 +130,9 @@ std::vector<EndCondition> resolve_conditions(const Boundary& boundary, int degre
       break;
   }
   if (boundary.conditions.size() != static_cast<std::size_t>(degree - 1)) {
-    throw Error(ErrorKind::parameter,
-                degree_text + " needs exactly " + std::to_string(degree - 1) +
-                    " end conditions, but " + std::to_string(boundary.conditions.size()) +
-                    " were given (" + to_string(boundary) + ")");
+    throw Error(ErrorKind::parameter, degree_text + " needs exactly " + std::to_string(degree - 1) +
+                                          " end conditions, but " + std::to_string(boundary.conditions.size()) +
+                                          " were given (" + to_string(boundary) + ")");
   }
   for (const EndCondition& c : boundary.conditions) {
     const std::string name = std::string(1, end_letter(c.end)) + std::to_string(c.order);
@@ -145,17 +141,14 @@ std::vector<EndCondition> resolve_conditions(const Boundary& boundary, int degre
                                             std::to_string(degree) + " for " + degree_text);
     }
     if (c.value.size() != 1 && c.value.size() != dimension) {
-      throw Error(ErrorKind::parameter,
-                  "end condition " + name + " has " + std::to_string(c.value.size()) +
-                      " components, but the points have dimension " + std::to_string(dimension));
+      throw Error(ErrorKind::parameter, "end condition " + name + " has " + std::to_string(c.value.size()) +
+                                            " components, but the points have dimension " + std::to_string(dimension));
     }
-    const bool repeated = std::any_of(resolved.begin(), resolved.end(), [&](const EndCondition& r) {
-      return r.end == c.end && r.order == c.order;
-    });
+    const bool repeated = std::any_of(resolved.begin(), resolved.end(),
+                                      [&](const EndCondition& r) { return r.end == c.end && r.order == c.order; });
     if (repeated) {
-      throw Error(ErrorKind::parameter, "end condition " + name + " is given twice (" +
-                                            end_name(c.end) + " end, order " +
-                                            std::to_string(c.order) + ")");
+      throw Error(ErrorKind::parameter, "end condition " + name + " is given twice (" + end_name(c.end) +
+                                            " end, order " + std::to_string(c.order) + ")");
     }
     EndCondition expanded = c;
     if (expanded.value.size() == 1) expanded.value.assign(dimension, c.value[0]);

@@ -122,7 +122,8 @@ void BandedSolver::factor_cyclic(BandedMatrix&& a) {
     for (int o = -kl; o <= ku; ++o) {
       const double v = a.at(i, o);
       if (v == 0.0) continue;
-      const auto col = static_cast<std::size_t>((static_cast<std::ptrdiff_t>(i + n) + o) % static_cast<std::ptrdiff_t>(n));
+      const auto col =
+          static_cast<std::size_t>((static_cast<std::ptrdiff_t>(i + n) + o) % static_cast<std::ptrdiff_t>(n));
       if (i < n1 && col < n1) {
         a11.at(i, static_cast<int>(static_cast<std::ptrdiff_t>(col) - static_cast<std::ptrdiff_t>(i))) = v;
       } else if (i < n1) {

@@ -16,8 +16,8 @@ namespace {
 
 void validate(const Points& points, int degree, const Boundary& boundary) {
   if (degree < 1 || degree > max_degree) {
-    throw Error(ErrorKind::parameter, "degree " + std::to_string(degree) + " is out of range 1.." +
-                                          std::to_string(max_degree));
+    throw Error(ErrorKind::parameter,
+                "degree " + std::to_string(degree) + " is out of range 1.." + std::to_string(max_degree));
   }
   const std::size_t d = points.dimension;
   if (d == 0) throw Error(ErrorKind::data, "the points need at least one value column");
@@ -26,8 +26,8 @@ void validate(const Points& points, int degree, const Boundary& boundary) {
     throw Error(ErrorKind::data, "interpolation needs at least 2 points, got " + std::to_string(count));
   }
   if (points.values.size() != count * d) {
-    throw Error(ErrorKind::data, std::to_string(count) + " points of dimension " + std::to_string(d) +
-                                     " need " + std::to_string(count * d) + " values, got " +
+    throw Error(ErrorKind::data, std::to_string(count) + " points of dimension " + std::to_string(d) + " need " +
+                                     std::to_string(count * d) + " values, got " +
                                      std::to_string(points.values.size()));
   }
   const auto& t = points.t;
@@ -36,20 +36,22 @@ void validate(const Points& points, int degree, const Boundary& boundary) {
       throw Error(ErrorKind::data, "t[" + std::to_string(i) + "] = " + format_number(t[i]) + " is not finite", i);
     }
     if (i > 0 && !(t[i] > t[i - 1])) {
-      throw Error(ErrorKind::data, "t[" + std::to_string(i) + "] = " + format_number(t[i]) +
-                                       " is not greater than t[" + std::to_string(i - 1) + "] = " +
-                                       format_number(t[i - 1]) + " (t must increase strictly)", i);
+      throw Error(ErrorKind::data,
+                  "t[" + std::to_string(i) + "] = " + format_number(t[i]) + " is not greater than t[" +
+                      std::to_string(i - 1) + "] = " + format_number(t[i - 1]) + " (t must increase strictly)",
+                  i);
     }
     if (i > 0 && !std::isfinite(t[i] - t[0])) {
-      throw Error(ErrorKind::data, "t[" + std::to_string(i) + "] = " + format_number(t[i]) +
-                                       ": the range of t overflows", i);
+      throw Error(ErrorKind::data,
+                  "t[" + std::to_string(i) + "] = " + format_number(t[i]) + ": the range of t overflows", i);
     }
     for (std::size_t k = 0; k < d; ++k) {
       const double v = points.values[i * d + k];
       if (!std::isfinite(v)) {
-        throw Error(ErrorKind::data, "p[" + std::to_string(i) + "]" +
-                                         (d > 1 ? "[" + std::to_string(k) + "]" : std::string()) +
-                                         " = " + format_number(v) + " is not finite", i);
+        throw Error(ErrorKind::data,
+                    "p[" + std::to_string(i) + "]" + (d > 1 ? "[" + std::to_string(k) + "]" : std::string()) + " = " +
+                        format_number(v) + " is not finite",
+                    i);
       }
     }
   }
@@ -68,7 +70,8 @@ void validate(const Points& points, int degree, const Boundary& boundary) {
   }
   for (const EndCondition& c : boundary.conditions) {
     for (double v : c.value) {
-      if (!std::isfinite(v)) throw Error(ErrorKind::parameter, "an end condition value is not finite: " + format_number(v));
+      if (!std::isfinite(v))
+        throw Error(ErrorKind::parameter, "an end condition value is not finite: " + format_number(v));
     }
   }
   if (boundary.kind == Boundary::Kind::periodic) {
@@ -77,11 +80,12 @@ void validate(const Points& points, int degree, const Boundary& boundary) {
       const double first = points.values[k];
       const double last = points.values[m * d + k];
       if (first != last) {
-        throw Error(ErrorKind::data, "periodic interpolation needs p[" + std::to_string(m) + "] = p[0], but p[" +
-                                         std::to_string(m) + "]" + (d > 1 ? "[" + std::to_string(k) + "]" : std::string()) +
-                                         " = " + format_number(last) + " and p[0]" +
-                                         (d > 1 ? "[" + std::to_string(k) + "]" : std::string()) + " = " +
-                                         format_number(first), m);
+        throw Error(ErrorKind::data,
+                    "periodic interpolation needs p[" + std::to_string(m) + "] = p[0], but p[" + std::to_string(m) +
+                        "]" + (d > 1 ? "[" + std::to_string(k) + "]" : std::string()) + " = " + format_number(last) +
+                        " and p[0]" + (d > 1 ? "[" + std::to_string(k) + "]" : std::string()) + " = " +
+                        format_number(first),
+                    m);
       }
     }
   }
@@ -121,7 +125,8 @@ void for_each_row(const Problem& problem, Visit&& visit, bool include_points = t
   for (std::size_t i = 0; i < point_rows && include_points; ++i) {
     visit(row++, Row{i < m ? i + n : m + n - 1, problem.points.t[i], 0, problem.points.values.data() + i * d});
   }
-  for (const EndCondition& c : problem.right) visit(row++, Row{m + n - 1, problem.points.t[m], c.order, c.value.data()});
+  for (const EndCondition& c : problem.right)
+    visit(row++, Row{m + n - 1, problem.points.t[m], c.order, c.value.data()});
 }
 
 Problem make_problem(const Points& points, int degree, const Boundary& boundary) {
@@ -175,9 +180,10 @@ CollocationSystem build_system(const Problem& problem) {
       basis_functions<Degree>(system.knots, degree, r.span, inverse, r.t, r.order, N);
       // N[k] multiplies coefficient span - n + k: periodic, unknown (row + k - s) mod m (row's
       // band offset k - s); open, unknown span - n + k (offset span - n + k - row).
-      const int first_offset = problem.periodic ? -periodic_shift(degree)
-                                                : static_cast<int>(static_cast<std::ptrdiff_t>(r.span - static_cast<std::size_t>(degree)) -
-                                                                   static_cast<std::ptrdiff_t>(row));
+      const int first_offset =
+          problem.periodic ? -periodic_shift(degree)
+                           : static_cast<int>(static_cast<std::ptrdiff_t>(r.span - static_cast<std::size_t>(degree)) -
+                                              static_cast<std::ptrdiff_t>(row));
       for (int k = 0; k <= degree; ++k) {
         const double value = N[static_cast<std::size_t>(k)];
         if (value == 0.0) continue;  // the structural zeros are exact and lie outside the band
@@ -212,24 +218,27 @@ double residual(const Problem& problem, std::span<const double> knots, std::span
   for (double v : problem.points.values) largest_p = std::max(largest_p, std::abs(v));
   double worst = 0.0;
   std::array<double, max_degree + 1> N;
-  for_each_row(problem, [&](std::size_t row, const Row& r) {
-    basis_functions(knots, n, r.span, r.t, r.order, N);
-    const double* cj = c.data() + (r.span - static_cast<std::size_t>(n)) * d;
-    for (std::size_t k = 0; k < d; ++k) {
-      double value = 0.0;
-      double magnitude = std::abs(r.target[k]);
-      for (std::size_t q = 0; q <= static_cast<std::size_t>(n); ++q) {
-        value += N[q] * cj[q * d + k];
-        magnitude += std::abs(N[q] * cj[q * d + k]);
-      }
-      const double miss = r.target[k] - value;
-      if (!residual.empty()) residual[row * d + k] = miss;
-      const double scale = r.order == 0 ? largest_p : std::max(magnitude, std::numeric_limits<double>::min());
-      const double relative = std::abs(miss) / scale;
-      worst = std::isnan(relative) || std::isnan(worst) ? std::numeric_limits<double>::quiet_NaN()
-                                                        : std::max(worst, relative);
-    }
-  }, include_points);
+  for_each_row(
+      problem,
+      [&](std::size_t row, const Row& r) {
+        basis_functions(knots, n, r.span, r.t, r.order, N);
+        const double* cj = c.data() + (r.span - static_cast<std::size_t>(n)) * d;
+        for (std::size_t k = 0; k < d; ++k) {
+          double value = 0.0;
+          double magnitude = std::abs(r.target[k]);
+          for (std::size_t q = 0; q <= static_cast<std::size_t>(n); ++q) {
+            value += N[q] * cj[q * d + k];
+            magnitude += std::abs(N[q] * cj[q * d + k]);
+          }
+          const double miss = r.target[k] - value;
+          if (!residual.empty()) residual[row * d + k] = miss;
+          const double scale = r.order == 0 ? largest_p : std::max(magnitude, std::numeric_limits<double>::min());
+          const double relative = std::abs(miss) / scale;
+          worst = std::isnan(relative) || std::isnan(worst) ? std::numeric_limits<double>::quiet_NaN()
+                                                            : std::max(worst, relative);
+        }
+      },
+      include_points);
   return worst;
 }
 
@@ -254,7 +263,8 @@ Spline interpolate(const Points& points, int degree, const Boundary& boundary) {
   const BandedSolver solver(std::move(system.matrix), x, d);  // x is solved on the way
   // Open systems solve for the coefficients themselves; periodic ones for a shifted subset.
   detail::Vector<double> periodic_coefficients;
-  auto coefficients_of = [&](const detail::Vector<double>& unknowns, detail::Vector<double>& storage) -> std::span<const double> {
+  auto coefficients_of = [&](const detail::Vector<double>& unknowns,
+                             detail::Vector<double>& storage) -> std::span<const double> {
     if (!problem.periodic) return unknowns;
     unknowns_to_coefficients(problem, unknowns, storage);
     return storage;
@@ -279,8 +289,8 @@ Spline interpolate(const Points& points, int degree, const Boundary& boundary) {
   }
   if (std::isnan(miss)) miss = residual(problem, system.knots, coefficients_of(x, periodic_coefficients), {});
   detail::Vector<double> correction;
-  for (int step = 0; !certified && step < max_refinements && (!(miss <= refine) || (step == 0 && x.size() <= small_system));
-       ++step) {
+  for (int step = 0;
+       !certified && step < max_refinements && (!(miss <= refine) || (step == 0 && x.size() <= small_system)); ++step) {
     correction.resize(x.size());
     residual(problem, system.knots, coefficients_of(x, periodic_coefficients), correction);
     solver.solve(correction, d);
@@ -294,12 +304,14 @@ Spline interpolate(const Points& points, int degree, const Boundary& boundary) {
   }
   if (!(miss <= fail)) {
     throw Error(ErrorKind::numerical,
-                std::isnan(miss) ? std::string("the interpolation system is too ill-conditioned: the coefficients overflow")
-                                 : "the interpolation system is too ill-conditioned for these points: the spline misses "
-                                   "them by " + format_number(miss) + " (relative) even after refinement" +
-                                       (degree % 2 == 0 ? "; even degrees interpolating at the knots are prone to this, "
-                                                          "an odd degree is not"
-                                                        : ""));
+                std::isnan(miss)
+                    ? std::string("the interpolation system is too ill-conditioned: the coefficients overflow")
+                    : "the interpolation system is too ill-conditioned for these points: the spline misses "
+                      "them by " +
+                          format_number(miss) + " (relative) even after refinement" +
+                          (degree % 2 == 0 ? "; even degrees interpolating at the knots are prone to this, "
+                                             "an odd degree is not"
+                                           : ""));
   }
   if (problem.periodic) coefficients_of(x, periodic_coefficients);
   return Spline(degree, d, std::move(system.knots), problem.periodic ? std::move(periodic_coefficients) : std::move(x),

@@ -19,12 +19,11 @@ void fill_knots(std::span<const double> t, int degree, bool periodic, std::span<
       // Left: index -k; right: index m + k. Floor division handles m < n (several wraps).
       const std::int64_t left = -static_cast<std::int64_t>(k);
       const std::int64_t left_wraps = (left - (im - 1)) / im;  // floor(left / m), left < 0
-      knots[n - k] = t[static_cast<std::size_t>(left - left_wraps * im)] +
-                     static_cast<double>(left_wraps) * period;
+      knots[n - k] = t[static_cast<std::size_t>(left - left_wraps * im)] + static_cast<double>(left_wraps) * period;
       const std::int64_t right = im + static_cast<std::int64_t>(k);
       const std::int64_t right_wraps = right / im;
-      knots[n + m + k] = t[static_cast<std::size_t>(right - right_wraps * im)] +
-                         static_cast<double>(right_wraps) * period;
+      knots[n + m + k] =
+          t[static_cast<std::size_t>(right - right_wraps * im)] + static_cast<double>(right_wraps) * period;
     }
   } else {
     const double first_step = t[1] - t[0];

@@ -16,10 +16,10 @@ inline double singular_threshold(double scale, std::size_t row_width) {
 }
 
 inline Error singular_error(std::size_t pivot, std::size_t size) {
-  return Error(ErrorKind::numerical,
-               "the interpolation system (" + std::to_string(size) + " x " + std::to_string(size) +
-                   ") is singular to working precision at pivot " + std::to_string(pivot) +
-                   ": these points and conditions do not determine a unique spline");
+  return Error(ErrorKind::numerical, "the interpolation system (" + std::to_string(size) + " x " +
+                                         std::to_string(size) + ") is singular to working precision at pivot " +
+                                         std::to_string(pivot) +
+                                         ": these points and conditions do not determine a unique spline");
 }
 
 }  // namespace bspline

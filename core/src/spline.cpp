@@ -15,8 +15,8 @@
 namespace bspline {
 
 Extrapolation parse_extrapolation(std::string_view name) {
-  for (Extrapolation mode : {Extrapolation::extend, Extrapolation::clamp, Extrapolation::nan,
-                             Extrapolation::error, Extrapolation::periodic}) {
+  for (Extrapolation mode : {Extrapolation::extend, Extrapolation::clamp, Extrapolation::nan, Extrapolation::error,
+                             Extrapolation::periodic}) {
     if (name == to_string(mode)) return mode;
   }
   throw Error(ErrorKind::parameter, "unknown extrapolation mode '" + std::string(name) +
@@ -25,11 +25,16 @@ Extrapolation parse_extrapolation(std::string_view name) {
 
 std::string_view to_string(Extrapolation mode) {
   switch (mode) {
-    case Extrapolation::extend: return "extend";
-    case Extrapolation::clamp: return "clamp";
-    case Extrapolation::nan: return "nan";
-    case Extrapolation::error: return "error";
-    case Extrapolation::periodic: return "periodic";
+    case Extrapolation::extend:
+      return "extend";
+    case Extrapolation::clamp:
+      return "clamp";
+    case Extrapolation::nan:
+      return "nan";
+    case Extrapolation::error:
+      return "error";
+    case Extrapolation::periodic:
+      return "periodic";
   }
   return "?";
 }
@@ -101,13 +106,13 @@ void evaluate_samples(const EvaluationJob& job, std::span<const double> t, std::
 
 }  // namespace
 
-Spline::Spline(int degree, std::size_t dimension, std::span<const double> knots,
-               std::span<const double> coefficients, Boundary boundary)
+Spline::Spline(int degree, std::size_t dimension, std::span<const double> knots, std::span<const double> coefficients,
+               Boundary boundary)
     : Spline(degree, dimension, detail::Vector<double>(knots.begin(), knots.end()),
              detail::Vector<double>(coefficients.begin(), coefficients.end()), std::move(boundary)) {}
 
-Spline::Spline(int degree, std::size_t dimension, detail::Vector<double>&& knots,
-               detail::Vector<double>&& coefficients, Boundary boundary)
+Spline::Spline(int degree, std::size_t dimension, detail::Vector<double>&& knots, detail::Vector<double>&& coefficients,
+               Boundary boundary)
     : degree_(degree),
       dimension_(dimension),
       knots_(std::move(knots)),
@@ -118,39 +123,39 @@ Spline::Spline(int degree, std::size_t dimension, detail::Vector<double>&& knots
 
 void Spline::validate() const {
   if (degree_ < 1 || degree_ > max_degree) {
-    throw Error(ErrorKind::parameter, "degree " + std::to_string(degree_) + " is out of range 1.." +
-                                          std::to_string(max_degree));
+    throw Error(ErrorKind::parameter,
+                "degree " + std::to_string(degree_) + " is out of range 1.." + std::to_string(max_degree));
   }
   if (dimension_ == 0) throw Error(ErrorKind::parameter, "the dimension must be at least 1");
   const auto n = static_cast<std::size_t>(degree_);
   if (knots_.size() < 2 * n + 2) {
     throw Error(ErrorKind::data, "a degree-" + std::to_string(degree_) + " spline needs at least " +
-                                     std::to_string(2 * n + 2) + " knots, got " +
-                                     std::to_string(knots_.size()));
+                                     std::to_string(2 * n + 2) + " knots, got " + std::to_string(knots_.size()));
   }
   for (std::size_t i = 0; i < knots_.size(); ++i) {
     if (!std::isfinite(knots_[i])) {
-      throw Error(ErrorKind::data, "knot " + std::to_string(i) + " = " + format_number(knots_[i]) +
-                                       " is not finite", i);
+      throw Error(ErrorKind::data, "knot " + std::to_string(i) + " = " + format_number(knots_[i]) + " is not finite",
+                  i);
     }
     if (i > 0 && !(knots_[i] > knots_[i - 1])) {
-      throw Error(ErrorKind::data, "knot " + std::to_string(i) + " = " + format_number(knots_[i]) +
-                                       " is not greater than knot " + std::to_string(i - 1) + " = " +
-                                       format_number(knots_[i - 1]) + " (knots must increase)", i);
+      throw Error(ErrorKind::data,
+                  "knot " + std::to_string(i) + " = " + format_number(knots_[i]) + " is not greater than knot " +
+                      std::to_string(i - 1) + " = " + format_number(knots_[i - 1]) + " (knots must increase)",
+                  i);
     }
   }
   const std::size_t rows = knots_.size() - n - 1;
   if (coefficients_.size() != rows * dimension_) {
-    throw Error(ErrorKind::data, std::to_string(knots_.size()) + " knots of degree " +
-                                     std::to_string(degree_) + " need " + std::to_string(rows) +
-                                     " coefficients of dimension " + std::to_string(dimension_) +
-                                     ", got " + std::to_string(coefficients_.size()) + " values");
+    throw Error(ErrorKind::data, std::to_string(knots_.size()) + " knots of degree " + std::to_string(degree_) +
+                                     " need " + std::to_string(rows) + " coefficients of dimension " +
+                                     std::to_string(dimension_) + ", got " + std::to_string(coefficients_.size()) +
+                                     " values");
   }
   for (std::size_t i = 0; i < coefficients_.size(); ++i) {
     if (!std::isfinite(coefficients_[i])) {
-      throw Error(ErrorKind::data, "coefficient " + std::to_string(i / dimension_) + " component " +
-                                       std::to_string(i % dimension_) + " = " +
-                                       format_number(coefficients_[i]) + " is not finite",
+      throw Error(ErrorKind::data,
+                  "coefficient " + std::to_string(i / dimension_) + " component " + std::to_string(i % dimension_) +
+                      " = " + format_number(coefficients_[i]) + " is not finite",
                   i / dimension_);
     }
   }
@@ -159,13 +164,13 @@ void Spline::validate() const {
     for (std::size_t i = 0; i < n * dimension_; ++i) {
       const std::size_t wrapped = (i / dimension_) % m * dimension_ + i % dimension_;
       if (coefficients_[m * dimension_ + i] != coefficients_[wrapped]) {
-        throw Error(ErrorKind::data, "periodic spline: coefficient " + std::to_string(m + i / dimension_) +
-                                         " must repeat coefficient " + std::to_string(wrapped / dimension_),
+        throw Error(ErrorKind::data,
+                    "periodic spline: coefficient " + std::to_string(m + i / dimension_) + " must repeat coefficient " +
+                        std::to_string(wrapped / dimension_),
                     m + i / dimension_);
       }
     }
-    const std::vector<double> expected = make_knots(
-        std::span<const double>(knots_).subspan(n, m + 1), degree_, true);
+    const std::vector<double> expected = make_knots(std::span<const double>(knots_).subspan(n, m + 1), degree_, true);
     if (!std::equal(expected.begin(), expected.end(), knots_.begin(), knots_.end())) {
       throw Error(ErrorKind::data, "periodic spline: the knots outside the domain are not its periodic extension");
     }
@@ -190,9 +195,10 @@ void Spline::evaluate(std::span<const double> t, std::span<double> out, int orde
   if (how == Extrapolation::error) {
     for (std::size_t i = 0; i < t.size(); ++i) {
       if (!(t[i] >= a && t[i] <= b)) {
-        throw Error(ErrorKind::domain, "t = " + format_number(t[i]) + " (sample " + std::to_string(i) +
-                                           ") is outside the domain [" + format_number(a) + ", " +
-                                           format_number(b) + "]", i);
+        throw Error(ErrorKind::domain,
+                    "t = " + format_number(t[i]) + " (sample " + std::to_string(i) + ") is outside the domain [" +
+                        format_number(a) + ", " + format_number(b) + "]",
+                    i);
       }
     }
   }

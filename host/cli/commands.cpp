@@ -139,10 +139,11 @@ void run_sample(const SampleOptions& options) {
     for (double t : {a, b}) {
       if (t < spline.domain_begin() || t > spline.domain_end()) {
         const auto at = options.at ? std::find(positions.begin(), positions.end(), t) - positions.begin() : 0;
-        throw Error(ErrorKind::domain,
-                    (options.at ? *options.at + ": sample " + std::to_string(at + 1) + ": " : std::string("--range: ")) +
-                        "t = " + format_number(t) + " is outside the domain [" + format_number(spline.domain_begin()) +
-                        ", " + format_number(spline.domain_end()) + "] (--extrapolate error)");
+        throw Error(
+            ErrorKind::domain,
+            (options.at ? *options.at + ": sample " + std::to_string(at + 1) + ": " : std::string("--range: ")) +
+                "t = " + format_number(t) + " is outside the domain [" + format_number(spline.domain_begin()) + ", " +
+                format_number(spline.domain_end()) + "] (--extrapolate error)");
       }
     }
   }

@@ -169,7 +169,8 @@ PointTable read_npy_points(const std::string& path) {
   table.values.resize(rows * table.dimension);
   for (std::size_t i = 0; i < rows; ++i) {
     table.t[i] = array.at(i * columns);
-    for (std::size_t k = 0; k < table.dimension; ++k) table.values[i * table.dimension + k] = array.at(i * columns + 1 + k);
+    for (std::size_t k = 0; k < table.dimension; ++k)
+      table.values[i * table.dimension + k] = array.at(i * columns + 1 + k);
   }
   return table;
 }

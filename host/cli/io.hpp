@@ -16,9 +16,9 @@ namespace bspline::cli {
 struct PointTable {
   std::string path;
   detail::Vector<double> t;
-  detail::Vector<double> values;     // row-major, t.size() rows of `dimension` values
+  detail::Vector<double> values;  // row-major, t.size() rows of `dimension` values
   std::size_t dimension = 0;
-  std::vector<std::size_t> lines;    // source line of each row (text files; empty for .npy)
+  std::vector<std::size_t> lines;  // source line of each row (text files; empty for .npy)
 
   Points points() const { return {t, values, dimension}; }
   // "file:line" (text) or "file: row i" (.npy) for row i, to prefix a message about that row.

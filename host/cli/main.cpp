@@ -34,8 +34,9 @@ void add_source_options(CLI::App& command, bspline::cli::SplineSource& source) {
 
 int main(int argc, char** argv) {
   using namespace bspline::cli;
-  CLI::App app{"bspline: interpolating B-splines (seed: CIS462/562 notes). "
-               "See README.md for the formats."};
+  CLI::App app{
+      "bspline: interpolating B-splines (seed: CIS462/562 notes). "
+      "See README.md for the formats."};
   app.require_subcommand(1);
 
   SplineSource fit_source;

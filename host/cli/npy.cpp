@@ -100,8 +100,9 @@ NpyView read_npy(const std::string& path, std::string_view bytes) {
   const std::string_view descr = dict_value(header, "descr", path);
   const bool little = descr == "'<f8'";
   if (!little && descr != "'>f8'") {
-    throw Error(ErrorKind::data, path + ": dtype " + std::string(descr) + " is not float64 ('<f8'); save with "
-                                        "np.save(path, array.astype(np.float64))");
+    throw Error(ErrorKind::data, path + ": dtype " + std::string(descr) +
+                                     " is not float64 ('<f8'); save with "
+                                     "np.save(path, array.astype(np.float64))");
   }
   const std::string_view order = dict_value(header, "fortran_order", path);
   if (order != "False" && order != "True") throw npy_error(path, "bad fortran_order " + std::string(order));

@@ -20,8 +20,8 @@ namespace {
 bool is_stdout(const std::string& path) { return path.empty() || path == "-"; }
 
 Error write_error(const std::string& path, int error_number) {
-  return Error(ErrorKind::data, (is_stdout(path) ? std::string("stdout") : path) + ": write failed: " +
-                                    std::strerror(error_number));
+  return Error(ErrorKind::data,
+               (is_stdout(path) ? std::string("stdout") : path) + ": write failed: " + std::strerror(error_number));
 }
 
 }  // namespace
@@ -99,17 +99,21 @@ SampleFormat sample_format_for(const std::string& path) {
   if (extension == ".f32") return SampleFormat::f32;
   if (extension == ".f64") return SampleFormat::f64;
   if (extension == ".npy") return SampleFormat::npy;
-  throw Error(ErrorKind::parameter, "-o " + path + ": unknown output format '" + extension +
-                                        "' (use .csv, .f32, .f64 or .npy)");
+  throw Error(ErrorKind::parameter,
+              "-o " + path + ": unknown output format '" + extension + "' (use .csv, .f32, .f64 or .npy)");
 }
 
 double sample_output_bytes(SampleFormat format, double count, std::size_t dimension) {
   const auto d = static_cast<double>(dimension);
   switch (format) {
-    case SampleFormat::f32: return count * d * 4;
-    case SampleFormat::f64: return count * d * 8;
-    case SampleFormat::npy: return 128 + count * (d + 1) * 8;
-    case SampleFormat::csv: return count * (d + 1) * 2;  // at least one digit and a separator each
+    case SampleFormat::f32:
+      return count * d * 4;
+    case SampleFormat::f64:
+      return count * d * 8;
+    case SampleFormat::npy:
+      return 128 + count * (d + 1) * 8;
+    case SampleFormat::csv:
+      return count * (d + 1) * 2;  // at least one digit and a separator each
   }
   return 0;
 }

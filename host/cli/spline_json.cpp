@@ -115,8 +115,8 @@ Spline spline_from_json(const std::string& path, const std::string& text) {
                   std::move(boundary));
     const std::vector<double> domain = numbers(member(document, "domain", path), "\"domain\"", path);
     if (domain.size() != 2 || domain[0] != spline.domain_begin() || domain[1] != spline.domain_end()) {
-      throw json_error(path, "\"domain\" " + member(document, "domain", path).dump() +
-                                 " is not [knot n, knot m+n] of the knots");
+      throw json_error(
+          path, "\"domain\" " + member(document, "domain", path).dump() + " is not [knot n, knot m+n] of the knots");
     }
     return spline;
   } catch (const Error& e) {

@@ -79,7 +79,7 @@ class BandedLU {
   // a_ holds L below the diagonal, U above it and 1 / U(k, k) on it.
   detail::Vector<std::uint8_t> pivot_;         // row swapped with row k is k + pivot_[k] (<= lower)
   detail::Vector<std::int16_t> row_exponent_;  // row i of A was multiplied by 2^-row_exponent_[i]
-  double growth_ = 0.0;                     // max |U(i, j)| of the equilibrated matrix
+  double growth_ = 0.0;                        // max |U(i, j)| of the equilibrated matrix
 };
 
 // Factors a banded or cyclic matrix once and solves A x = b for any number of right-hand

@@ -20,7 +20,8 @@ void with_fixed_degree(int degree, F&& f) {
   [&]<int... D>(std::integer_sequence<int, D...>) {
     const bool fixed = ((degree == D + 1 ? (f.template operator()<D + 1>(), true) : false) || ...);
     if (!fixed) f.template operator()<0>();
-  }(std::make_integer_sequence<int, max_degree>{});
+  }
+  (std::make_integer_sequence<int, max_degree>{});
 }
 
 // The reciprocal knot differences of one span j, the only divisions of the triangle:
@@ -117,8 +118,8 @@ inline void basis_functions(std::span<const double> knots, int runtime_degree, s
 }
 
 // The same for a one-off evaluation: computes the span's reciprocals first.
-inline void basis_functions(std::span<const double> knots, int degree, std::size_t span, double t,
-                            int order, std::span<double> out) {
+inline void basis_functions(std::span<const double> knots, int degree, std::size_t span, double t, int order,
+                            std::span<double> out) {
   SpanReciprocals inverse;
   span_reciprocals(knots, degree, span, inverse);
   basis_functions(knots, degree, span, inverse, t, order, out);
@@ -127,8 +128,8 @@ inline void basis_functions(std::span<const double> knots, int degree, std::size
 // Writes every derivative order 0..max_order of the nonzero basis functions:
 // out[k * (degree + 1) + r] = d^k/dt^k N_{span-degree+r}^degree(t). Orders above degree are 0.
 // Preconditions: those of basis_functions, and out.size() >= (max_order + 1) * (degree + 1).
-inline void basis_derivatives(std::span<const double> knots, int degree, std::size_t span, double t,
-                              int max_order, std::span<double> out) {
+inline void basis_derivatives(std::span<const double> knots, int degree, std::size_t span, double t, int max_order,
+                              std::span<double> out) {
   assert(max_order >= 0);
   const std::size_t width = static_cast<std::size_t>(degree) + 1;
   assert(out.size() >= (static_cast<std::size_t>(max_order) + 1) * width);

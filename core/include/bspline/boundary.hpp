@@ -48,7 +48,6 @@ std::string to_string(const Boundary& boundary);
 // k .. n-1 vanish at both ends. Periodic: none.
 // Throws Error(parameter): natural with even degree, a count other than n - 1, an order out of
 // 1..n, an (end, order) given twice, a value with neither 1 nor `dimension` components.
-std::vector<EndCondition> resolve_conditions(const Boundary& boundary, int degree,
-                                             std::size_t dimension);
+std::vector<EndCondition> resolve_conditions(const Boundary& boundary, int degree, std::size_t dimension);
 
 }  // namespace bspline

@@ -17,8 +17,7 @@ namespace bspline {
 // O(log m) at worst. It holds no state: the caller passes the hint in and keeps the result.
 // Preconditions (asserted): knots strictly increasing over the real intervals,
 // knots.size() >= 2 * degree + 2.
-inline std::size_t find_span(std::span<const double> knots, int degree, double t,
-                             std::size_t hint) {
+inline std::size_t find_span(std::span<const double> knots, int degree, double t, std::size_t hint) {
   assert(knots.size() >= 2 * static_cast<std::size_t>(degree) + 2);
   const std::size_t first = static_cast<std::size_t>(degree);
   const std::size_t last = knots.size() - first - 2;

@@ -33,11 +33,11 @@ class Spline {
   // the last n rows repeat the first n. `boundary` records how it was made.
   // Throws Error(parameter) for a degree out of 1..max_degree or a zero dimension, and
   // Error(data) for any inconsistent or non-finite part, naming it.
-  Spline(int degree, std::size_t dimension, std::span<const double> knots,
-         std::span<const double> coefficients, Boundary boundary);
+  Spline(int degree, std::size_t dimension, std::span<const double> knots, std::span<const double> coefficients,
+         Boundary boundary);
   // The same, taking over arrays in the core's own storage (no copy).
-  Spline(int degree, std::size_t dimension, detail::Vector<double>&& knots,
-         detail::Vector<double>&& coefficients, Boundary boundary);
+  Spline(int degree, std::size_t dimension, detail::Vector<double>&& knots, detail::Vector<double>&& coefficients,
+         Boundary boundary);
 
   int degree() const noexcept { return degree_; }
   std::size_t dimension() const noexcept { return dimension_; }
@@ -54,8 +54,8 @@ class Spline {
   }
 
   // Writes d^order f / dt^order at every t into out (t.size() rows of dimension() values,
-  // row-major). Orders above the degree give 0. A periodic spline at t_m takes its value at t_0. Any order of t; sorted t costs O(1) per sample.
-  // Throws Error(parameter) for order < 0, a wrong out size, or periodic extrapolation of an
+  // row-major). Orders above the degree give 0. A periodic spline at t_m takes its value at t_0. Any order of t; sorted
+  // t costs O(1) per sample. Throws Error(parameter) for order < 0, a wrong out size, or periodic extrapolation of an
   // open spline; Error(domain) under Extrapolation::error if some t is outside the domain or
   // NaN (nothing is written then).
   void evaluate(std::span<const double> t, std::span<double> out, int order = 0,

@@ -22,7 +22,9 @@ struct HugePageAllocator {
   T* allocate(std::size_t n) { return static_cast<T*>(allocate_zeroed(n * sizeof(T))); }
   void deallocate(T* p, std::size_t n) noexcept { detail::deallocate(p, n * sizeof(T)); }
   template <typename U>
-  bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
+  bool operator==(const HugePageAllocator<U>&) const noexcept {
+    return true;
+  }
 };
 
 // The vector type of the core's big arrays.
