@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(bspline VERSION 0.1.0 DESCRIPTION "Interpolating B-splines, solved on the CPU" LANGUAGES CXX)
+project(bspline VERSION 0.1.0 DESCRIPTION "Interpolating B-splines: CPU solve, Vulkan evaluation" LANGUAGES C CXX)
 
 option(BSPLINE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BSPLINE_BUILD_BENCH "Build the benchmark programs" ON)

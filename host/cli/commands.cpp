@@ -3,6 +3,7 @@
 #include <sys/statvfs.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -12,6 +13,8 @@
 #include "bspline/basis.hpp"
 #include "bspline/error.hpp"
 #include "bspline/interpolate.hpp"
+#include "bspline/vulkan/context.hpp"
+#include "bspline/vulkan/evaluator.hpp"
 #include "io.hpp"
 #include "output.hpp"
 #include "spline_json.hpp"
@@ -76,6 +79,22 @@ std::string csv_header(std::size_t dimension) {
   return header;
 }
 
+// The Vulkan device for --device, or nothing for the CPU. `auto` falls back to the CPU with a
+// one-line note when there is no loader or no device; gpu and gpu:N make that an error.
+std::optional<vulkan::Context> open_device(const std::string& device) {
+  if (device == "cpu") return std::nullopt;
+  vulkan::ContextOptions context_options;
+  context_options.device = device.starts_with("gpu:") ? device.substr(4) : "auto";
+  try {
+    return std::optional<vulkan::Context>(std::in_place, context_options);
+  } catch (const vulkan::VulkanError& e) {
+    const bool absent = e.failure() == vulkan::Failure::no_loader || e.failure() == vulkan::Failure::no_device;
+    if (device != "auto" || !absent) throw;
+    std::fprintf(stderr, "bspline: note: %s; evaluating on the CPU\n", e.what());
+    return std::nullopt;
+  }
+}
+
 }  // namespace
 
 Spline load_spline(const SplineSource& source) {
@@ -104,8 +123,14 @@ void run_fit(const SplineSource& source, const std::string& output) {
 }
 
 void run_sample(const SampleOptions& options) {
-  if (options.device != "cpu") {
-    throw usage("--device " + options.device + ": this build evaluates on the CPU only (--device cpu)");
+  const bool device_named = options.device == "cpu" || options.device == "auto" || options.device == "gpu" ||
+                            (options.device.starts_with("gpu:") && options.device.size() > 4);
+  if (!device_named) throw usage("--device " + options.device + ": expected auto, cpu, gpu or gpu:N");
+  if (options.precision && *options.precision != "f32" && *options.precision != "f64") {
+    throw usage("--precision " + *options.precision + ": expected f32 or f64");
+  }
+  if (options.precision == "f32" && options.device == "cpu") {
+    throw usage("--precision f32 needs a Vulkan device: the CPU path computes in float64");
   }
   if (options.count.has_value() == options.at.has_value()) {
     throw usage("give exactly one of --count K or --at FILE");
@@ -149,24 +174,49 @@ void run_sample(const SampleOptions& options) {
   }
   check_space(options.output, format, total, spline.dimension());
 
+  // Where to evaluate, settled before the output file exists.
+  std::optional<vulkan::Context> device = open_device(options.device);
+  const vulkan::Precision precision =
+      options.precision == "f32" || (device && !options.precision && !device->info().float64) ? vulkan::Precision::f32
+                                                                                             : vulkan::Precision::f64;
+  std::optional<vulkan::Evaluator> evaluator;
+  if (device) evaluator.emplace(*device, spline, precision);
+
   OutputFile file(options.output);
   SampleWriter writer(file, format, spline.dimension(), total, csv_header(spline.dimension()));
   const double step = total > 1 ? (b - a) / static_cast<double>(total - 1) : 0.0;
-  std::vector<double> t(std::min(total, chunk_samples));
-  std::vector<double> values(t.size() * spline.dimension());
-  for (std::size_t first = 0; first < total; first += chunk_samples) {
-    const std::size_t n = std::min(chunk_samples, total - first);
-    std::span<double> chunk_t(t.data(), n);
+  // The sample positions of samples [first, first + t.size()).
+  auto positions_of = [&](std::size_t first, std::span<double> t) {
     if (options.at) {
-      std::copy_n(positions.begin() + static_cast<std::ptrdiff_t>(first), n, chunk_t.begin());
-    } else {
-      // numpy.linspace's rule: i * step + a, and exactly b at the end.
-      for (std::size_t i = 0; i < n; ++i) chunk_t[i] = static_cast<double>(first + i) * step + a;
-      if (first + n == total && total > 1) chunk_t[n - 1] = b;
+      std::copy_n(positions.begin() + static_cast<std::ptrdiff_t>(first), t.size(), t.begin());
+      return;
     }
-    std::span<double> chunk_values(values.data(), n * spline.dimension());
-    spline.evaluate(chunk_t, chunk_values, options.derivative, how);
-    writer.write(chunk_t, chunk_values);
+    // numpy.linspace's rule: i * step + a, and exactly b at the end.
+    for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<double>(first + i) * step + a;
+    if (first + t.size() == total && total > 1) t.back() = b;
+  };
+  const std::size_t chunk = std::min(total, evaluator ? evaluator->chunk_samples() : chunk_samples);
+  std::vector<double> t(chunk);
+  if (evaluator) {
+    const vulkan::SampleSink sink = [&](std::size_t first, std::span<const double> values) {
+      const std::span<double> chunk_t(t.data(), values.size() / spline.dimension());
+      positions_of(first, chunk_t);
+      writer.write(chunk_t, values);
+    };
+    if (options.at) {
+      evaluator->evaluate_at(positions, options.derivative, how, sink);
+    } else {
+      evaluator->evaluate_uniform(total, a, b, options.derivative, how, sink);
+    }
+  } else {
+    std::vector<double> values(t.size() * spline.dimension());
+    for (std::size_t first = 0; first < total; first += chunk_samples) {
+      const std::span<double> chunk_t(t.data(), std::min(chunk_samples, total - first));
+      positions_of(first, chunk_t);
+      const std::span<double> chunk_values(values.data(), chunk_t.size() * spline.dimension());
+      spline.evaluate(chunk_t, chunk_values, options.derivative, how);
+      writer.write(chunk_t, chunk_values);
+    }
   }
   file.commit();
 }

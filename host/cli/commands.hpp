@@ -24,7 +24,8 @@ struct SampleOptions {
   std::optional<std::string> at;     // --at FILE
   int derivative = 0;
   std::optional<std::string> extrapolate;
-  std::string device = "cpu";
+  std::string device = "auto";             // auto | cpu | gpu | gpu:N
+  std::optional<std::string> precision;     // f32 | f64 (default: f64 where the device has it)
   std::string output;  // "" or "-" = stdout (CSV)
 };
 
@@ -39,5 +40,8 @@ void run_sample(const SampleOptions& options);
 
 // bspline demo: the seed's worked example, step by step, on stdout.
 void run_demo();
+
+// bspline devices: every Vulkan device, its type, API version, float64 support and limits.
+void run_devices();
 
 }  // namespace bspline::cli

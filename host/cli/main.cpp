@@ -1,4 +1,4 @@
-// The `bspline` executable: subcommands fit, sample, demo. This is the one place where errors
+// The `bspline` executable: subcommands fit, sample, demo, devices. This is the one place where errors
 // become a one-line message on stderr and an exit code: 1 for bad input (files, data,
 // numerics), 2 for bad usage (options).
 #include <CLI/CLI.hpp>
@@ -7,6 +7,7 @@
 #include <string>
 
 #include "bspline/error.hpp"
+#include "bspline/vulkan/context.hpp"
 #include "commands.hpp"
 
 namespace {
@@ -59,10 +60,15 @@ int main(int argc, char** argv) {
   sample->add_option("--extrapolate", sample_options.extrapolate,
                      "outside the domain: extend (default) | clamp | nan | error | periodic "
                      "(default for periodic splines)");
-  sample->add_option("--device", sample_options.device, "where to evaluate: cpu");
+  sample->add_option("--device", sample_options.device,
+                     "where to evaluate: auto (a Vulkan device if there is one, else the CPU; the default) | "
+                     "cpu | gpu | gpu:N (see bspline devices)");
+  sample->add_option("--precision", sample_options.precision,
+                     "Vulkan arithmetic: f32 | f64 (default: f64 where the device has shaderFloat64)");
   sample->add_option("-o,--output", sample_options.output, "output .csv | .f32 | .f64 | .npy (default: CSV on stdout)");
 
   CLI::App* demo = app.add_subcommand("demo", "the seed's worked example, step by step");
+  CLI::App* devices = app.add_subcommand("devices", "list the Vulkan devices and their limits");
 
   try {
     app.parse(argc, argv);
@@ -78,9 +84,12 @@ int main(int argc, char** argv) {
     if (fit->parsed()) run_fit(fit_source, fit_output);
     if (sample->parsed()) run_sample(sample_options);
     if (demo->parsed()) run_demo();
+    if (devices->parsed()) run_devices();
     return 0;
   } catch (const bspline::Error& e) {
     return fail(e.what(), e.kind() == bspline::ErrorKind::parameter ? exit_bad_usage : exit_bad_input);
+  } catch (const bspline::vulkan::VulkanError& e) {
+    return fail(e.what(), exit_bad_input);
   } catch (const std::bad_alloc&) {
     return fail("out of memory", exit_bad_input);
   } catch (const std::exception& e) {

@@ -1,0 +1,118 @@
+// The Vulkan side's entry: an instance, a physical device, a device with one compute queue,
+// all reached through volk (never through libvulkan's prototypes): instance-level functions by
+// volk's loader, device-level ones through a VolkDeviceTable so that several devices (and,
+// later, a renderer's adopted device) can live side by side.
+#pragma once
+
+#include <volk.h>
+
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace bspline::vulkan {
+
+// Why a Vulkan operation failed, for callers that fall back (e.g. to the CPU).
+enum class Failure {
+  no_loader,     // the Vulkan loader library cannot be loaded
+  no_device,     // no physical device (or none that matches the selector)
+  unsupported,   // the device lacks something needed (e.g. shaderFloat64 for --precision f64)
+  out_of_memory, // host or device memory exhausted
+  device_lost,
+  vulkan,        // any other Vulkan error
+};
+
+// The error value of this library: a Failure, the VkResult where there is one, a message.
+class VulkanError : public std::runtime_error {
+ public:
+  VulkanError(Failure failure, const std::string& message, VkResult result = VK_SUCCESS)
+      : std::runtime_error(message), failure_(failure), result_(result) {}
+  Failure failure() const noexcept { return failure_; }
+  VkResult result() const noexcept { return result_; }
+
+ private:
+  Failure failure_;
+  VkResult result_;
+};
+
+// Throws VulkanError (naming `what` and the result) unless result is VK_SUCCESS.
+void check(VkResult result, const char* what);
+std::string_view result_name(VkResult result);
+
+struct DeviceInfo {
+  std::uint32_t index = 0;  // in vkEnumeratePhysicalDevices order
+  std::string name;
+  VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
+  std::uint32_t api_version = 0;
+  bool float64 = false;  // shaderFloat64
+  VkDeviceSize max_storage_buffer_range = 0;
+  std::uint32_t max_workgroup_count_x = 0;
+  std::uint32_t max_workgroup_size_x = 0;
+  std::uint32_t max_workgroup_invocations = 0;
+  VkDeviceSize device_local_bytes = 0;  // the largest device-local heap
+};
+
+std::string_view type_name(VkPhysicalDeviceType type);
+std::string api_version_text(std::uint32_t version);
+
+enum class Severity { info, warning, error };
+
+struct ContextOptions {
+  // "" or "auto": a discrete GPU, else an integrated one, else any (a CPU device: lavapipe);
+  // digits: that index; anything else: the first device whose name contains it.
+  std::string device;
+  // Enables VK_LAYER_KHRONOS_validation with synchronization validation; its messages go to
+  // on_message, from vkCreateInstance on.
+  bool validation = false;
+  std::function<void(Severity, std::string_view)> on_message;
+  // The loader library to open (tests point it elsewhere to see the no-loader error).
+  std::string loader = "libvulkan.so.1";
+};
+
+// Owns what it creates: instance, debug messenger, device. Movable, not copyable.
+class Context {
+ public:
+  // Throws VulkanError: Failure::no_loader, no_device, or the Vulkan error of a failed call.
+  explicit Context(const ContextOptions& options = {});
+  Context(Context&& other) noexcept;
+  Context& operator=(Context&&) = delete;
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+  ~Context();
+
+  // Every device the loader reports (creates and destroys an instance of its own).
+  static std::vector<DeviceInfo> list_devices(const ContextOptions& options = {});
+
+  const DeviceInfo& info() const noexcept { return info_; }
+  VkInstance instance() const noexcept { return instance_; }
+  VkPhysicalDevice physical_device() const noexcept { return physical_device_; }
+  VkDevice device() const noexcept { return device_; }
+  VkQueue queue() const noexcept { return queue_; }
+  std::uint32_t queue_family() const noexcept { return queue_family_; }
+  const VolkDeviceTable& table() const noexcept { return table_; }
+  const VkPhysicalDeviceMemoryProperties& memory() const noexcept { return memory_; }
+
+  // A memory type among `allowed` bits with all of `required`, preferring those with all of
+  // `preferred`; throws VulkanError(unsupported) if none.
+  std::uint32_t memory_type(std::uint32_t allowed, VkMemoryPropertyFlags required,
+                            VkMemoryPropertyFlags preferred) const;
+
+ private:
+  void release() noexcept;
+
+  VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  std::function<void(Severity, std::string_view)>* message_sink_ = nullptr;  // owned, stable address
+  VkPhysicalDevice physical_device_ = VK_NULL_HANDLE;
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkQueue queue_ = VK_NULL_HANDLE;
+  std::uint32_t queue_family_ = 0;
+  VolkDeviceTable table_{};
+  VkPhysicalDeviceMemoryProperties memory_{};
+  DeviceInfo info_;
+};
+
+}  // namespace bspline::vulkan
