@@ -11,8 +11,16 @@ add_executable(bspline_tests
   test_interpolate.cpp
   test_spline.cpp
   test_io.cpp
-  test_cli.cpp)
-target_link_libraries(bspline_tests PRIVATE bspline::core bspline_cli_lib GTest::gtest_main bspline::warnings)
+  test_cli.cpp
+  test_vulkan.cpp)
+target_link_libraries(bspline_tests PRIVATE bspline::core bspline::vulkan bspline_cli_lib GTest::gtest_main bspline::warnings)
 target_compile_definitions(bspline_tests PRIVATE BSPLINE_EXE="$<TARGET_FILE:bspline>")
 add_dependencies(bspline_tests bspline)
-gtest_discover_tests(bspline_tests DISCOVERY_TIMEOUT 60)
+# The Vulkan tests (and the CLI's default --device auto) run on Mesa's lavapipe.
+file(GLOB lavapipe_icd /usr/share/vulkan/icd.d/lvp_icd.*.json)
+if(NOT lavapipe_icd)
+  message(WARNING "lavapipe (mesa-vulkan-drivers) not found: the Vulkan tests will fail")
+  set(lavapipe_icd /usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
+endif()
+list(GET lavapipe_icd 0 lavapipe_icd)
+gtest_discover_tests(bspline_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=${lavapipe_icd}")

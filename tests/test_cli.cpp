@@ -43,8 +43,9 @@ class Cli : public ::testing::Test {
     s << in.rdbuf();
     return s.str();
   }
-  Result run(const std::string& arguments) const {
-    const std::string command = "cd '" + dir_.string() + "' && '" BSPLINE_EXE "' " + arguments + " >out.txt 2>err.txt";
+  Result run(const std::string& arguments, const std::string& environment = "") const {
+    const std::string command =
+        "cd '" + dir_.string() + "' && " + environment + " '" BSPLINE_EXE "' " + arguments + " >out.txt 2>err.txt";
     const int status = std::system(command.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read("out.txt"), read("err.txt")};
   }
@@ -175,7 +176,9 @@ TEST_F(Cli, BadUsageExitsTwo) {
   expect_failure("sample seed.csv --count 5 --extrapolate wrap", 2, "unknown extrapolation mode 'wrap'");
   expect_failure("sample seed.csv --count 5 --extrapolate periodic", 2, "periodic spline");
   expect_failure("sample seed.csv --count 5 --derivative -1", 2, "--derivative -1");
-  expect_failure("sample seed.csv --count 5 --device gpu", 2, "--device gpu");
+  expect_failure("sample seed.csv --count 5 --device tpu", 2, "--device tpu: expected auto, cpu, gpu or gpu:N");
+  expect_failure("sample seed.csv --count 5 --precision f16", 2, "--precision f16: expected f32 or f64");
+  expect_failure("sample seed.csv --count 5 --device cpu --precision f32", 2, "--precision f32 needs a Vulkan device");
   expect_failure("sample seed.csv --count 5 -o out.xyz", 2, "unknown output format '.xyz'");
   expect_failure("sample --count 5", 2, "no input");
   expect_failure("fit seed.csv --bogus", 2, "--bogus");
@@ -232,4 +235,49 @@ TEST_F(Cli, NpyInputAndPeriodicDefaultWrap) {
   ASSERT_EQ(lines.size(), 4u);
   EXPECT_EQ(lines[1], "1,0,1");
   EXPECT_EQ(lines[3], "9,0,1");  // t = 9 wraps to t = 1
+}
+
+// ctest runs these with VK_DRIVER_FILES naming lavapipe; "no driver" is a file that is not there.
+constexpr const char* no_driver = "VK_DRIVER_FILES=/nonexistent/icd.json";
+
+TEST_F(Cli, GpuFloat64EqualsTheCpuDigitForDigit) {
+  const Result cpu = run("sample seed.csv --count 1001 --range -1:13 --derivative 1 --device cpu");
+  const Result gpu = run("sample seed.csv --count 1001 --range -1:13 --derivative 1 --device gpu --precision f64");
+  ASSERT_EQ(gpu.code, 0) << gpu.err;
+  EXPECT_EQ(gpu.out, cpu.out);
+  EXPECT_EQ(gpu.err, "");
+  const Result f32 = run("sample seed.csv --count 11 --device gpu:0 --precision f32");
+  ASSERT_EQ(f32.code, 0) << f32.err;
+  EXPECT_EQ(lines_of(f32.out).size(), 12u);
+}
+
+TEST_F(Cli, AutoFallsBackToTheCpuWithANote) {
+  const Result cpu = run("sample seed.csv --count 21 --device cpu");
+  const Result fallback = run("sample seed.csv --count 21", no_driver);
+  ASSERT_EQ(fallback.code, 0) << fallback.err;
+  EXPECT_EQ(fallback.out, cpu.out);
+  EXPECT_NE(fallback.err.find("bspline: note: no Vulkan device"), std::string::npos) << fallback.err;
+  EXPECT_NE(fallback.err.find("evaluating on the CPU"), std::string::npos) << fallback.err;
+  EXPECT_EQ(std::count(fallback.err.begin(), fallback.err.end(), '\n'), 1);
+}
+
+TEST_F(Cli, GpuWithoutADeviceIsAnError) {
+  const Result r = run("sample seed.csv --count 21 --device gpu -o out.csv", no_driver);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("bspline: error: no Vulkan device: the loader found no driver"), std::string::npos) << r.err;
+  expect_failure("sample seed.csv --count 21 --device gpu:9 -o out.csv", 1, "no Vulkan device 9");
+  expect_no_files_but({"seed.csv"});
+}
+
+TEST_F(Cli, DevicesListsLavapipe) {
+  const Result r = run("devices");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("gpu:0  llvmpipe"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("type CPU"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("float64 yes"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("maxStorageBufferRange 134217728"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("maxComputeWorkGroupCount.x 65535"), std::string::npos) << r.out;
+  const Result none = run("devices", no_driver);
+  EXPECT_EQ(none.code, 1);
+  EXPECT_NE(none.err.find("no Vulkan device"), std::string::npos) << none.err;
 }

@@ -86,6 +86,10 @@ void evaluate_samples(const EvaluationJob& job, std::span<const double> t, std::
         if (x < a) x += period;
       }
     }
+    if (job.order > n) {  // above the degree: zero (outside, after the extrapolation rule)
+      std::fill(value, value + d, 0.0);
+      continue;
+    }
     if (x == b && job.periodic) x = a;  // exact periodicity: the seam's knots carry rounding of + P
     if (!(x >= knots[hint] && x < knots[hint + 2])) {
       const double guess = (x - a) * spans_per_unit;
@@ -203,10 +207,6 @@ void Spline::evaluate(std::span<const double> t, std::span<double> out, int orde
     }
   }
   const std::size_t d = dimension_;
-  if (order > degree_) {
-    std::fill(out.begin(), out.end(), 0.0);
-    return;
-  }
   const EvaluationJob job{knots_, coefficients_.data(), d, degree_, order, how, a, b, periodic(), intervals()};
   with_fixed_degree(degree_, [&]<int Degree>() { evaluate_samples<Degree>(job, t, out); });
 }

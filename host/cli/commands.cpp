@@ -3,8 +3,8 @@
 #include <sys/statvfs.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -178,7 +178,7 @@ void run_sample(const SampleOptions& options) {
   std::optional<vulkan::Context> device = open_device(options.device);
   const vulkan::Precision precision =
       options.precision == "f32" || (device && !options.precision && !device->info().float64) ? vulkan::Precision::f32
-                                                                                             : vulkan::Precision::f64;
+                                                                                              : vulkan::Precision::f64;
   std::optional<vulkan::Evaluator> evaluator;
   if (device) evaluator.emplace(*device, spline, precision);
 

@@ -24,9 +24,9 @@ struct SampleOptions {
   std::optional<std::string> at;     // --at FILE
   int derivative = 0;
   std::optional<std::string> extrapolate;
-  std::string device = "auto";             // auto | cpu | gpu | gpu:N
-  std::optional<std::string> precision;     // f32 | f64 (default: f64 where the device has it)
-  std::string output;  // "" or "-" = stdout (CSV)
+  std::string device = "auto";           // auto | cpu | gpu | gpu:N
+  std::optional<std::string> precision;  // f32 | f64 (default: f64 where the device has it)
+  std::string output;                    // "" or "-" = stdout (CSV)
 };
 
 // Reads the points (or the spline file) and returns the spline. Throws Error.

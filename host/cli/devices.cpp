@@ -13,10 +13,11 @@ void run_devices() {
     std::printf("gpu:%u  %s\n", d.index, d.name.c_str());
     std::printf("  type %s, Vulkan %s, float64 %s\n", std::string(vulkan::type_name(d.type)).c_str(),
                 vulkan::api_version_text(d.api_version).c_str(), d.float64 ? "yes" : "no");
-    std::printf("  maxStorageBufferRange %llu, maxComputeWorkGroupCount.x %u, maxComputeWorkGroupSize.x %u, "
-                "maxComputeWorkGroupInvocations %u\n",
-                static_cast<unsigned long long>(d.max_storage_buffer_range), d.max_workgroup_count_x,
-                d.max_workgroup_size_x, d.max_workgroup_invocations);
+    std::printf(
+        "  maxStorageBufferRange %llu, maxComputeWorkGroupCount.x %u, maxComputeWorkGroupSize.x %u, "
+        "maxComputeWorkGroupInvocations %u\n",
+        static_cast<unsigned long long>(d.max_storage_buffer_range), d.max_workgroup_count_x, d.max_workgroup_size_x,
+        d.max_workgroup_invocations);
     std::printf("  device-local memory %.1f GiB\n", static_cast<double>(d.device_local_bytes) / (1 << 30));
   }
 }

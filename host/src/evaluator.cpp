@@ -43,7 +43,7 @@ struct Evaluator::Job {
 };
 
 struct Evaluator::Slot {
-  Buffer values;     // written by the shader; host-visible, or device-local with `staging`
+  Buffer values;  // written by the shader; host-visible, or device-local with `staging`
   Buffer staging;
   Buffer positions;  // explicit sample positions, host-visible (created on first use)
   VkDescriptorSet set = VK_NULL_HANDLE;
@@ -88,7 +88,8 @@ Evaluator::Evaluator(const Context& context, const Spline& spline, Precision pre
 
     const bool f64 = precision == Precision::f64;
     const bool write_only = options.kernel == Kernel::write_only;
-    const std::uint32_t* code = write_only ? (f64 ? write_only_f64 : write_only_f32) : (f64 ? evaluate_f64 : evaluate_f32);
+    const std::uint32_t* code =
+        write_only ? (f64 ? write_only_f64 : write_only_f32) : (f64 ? evaluate_f64 : evaluate_f32);
     const std::size_t code_size = write_only ? (f64 ? sizeof write_only_f64 : sizeof write_only_f32)
                                              : (f64 ? sizeof evaluate_f64 : sizeof evaluate_f32);
     VkShaderModuleCreateInfo module_info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
@@ -104,8 +105,9 @@ Evaluator::Evaluator(const Context& context, const Spline& spline, Precision pre
     set_info.bindingCount = 4;
     set_info.pBindings = bindings;
     check(vk.vkCreateDescriptorSetLayout(device, &set_info, nullptr, &set_layout_), "vkCreateDescriptorSetLayout");
-    VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0,
-                              static_cast<std::uint32_t>(f64 ? sizeof(PushConstants<double>) : sizeof(PushConstants<float>))};
+    VkPushConstantRange range{
+        VK_SHADER_STAGE_COMPUTE_BIT, 0,
+        static_cast<std::uint32_t>(f64 ? sizeof(PushConstants<double>) : sizeof(PushConstants<float>))};
     VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     layout_info.setLayoutCount = 1;
     layout_info.pSetLayouts = &set_layout_;
@@ -266,8 +268,8 @@ void Evaluator::evaluate_uniform(std::size_t count, double a, double b, int orde
   if (mode.value_or(default_mode_) == Extrapolation::error && count > 0) {
     for (double t : {a, b}) {
       if (!(t >= domain_a_ && t <= domain_b_)) {
-        throw Error(ErrorKind::domain, "t = " + format_number(t) + " is outside the domain [" + format_number(domain_a_) +
-                                           ", " + format_number(domain_b_) + "]");
+        throw Error(ErrorKind::domain, "t = " + format_number(t) + " is outside the domain [" +
+                                           format_number(domain_a_) + ", " + format_number(domain_b_) + "]");
       }
     }
   }
@@ -280,9 +282,10 @@ void Evaluator::evaluate_at(std::span<const double> t, int order, std::optional<
   if (mode.value_or(default_mode_) == Extrapolation::error) {
     for (std::size_t i = 0; i < t.size(); ++i) {
       if (!(t[i] >= domain_a_ && t[i] <= domain_b_)) {
-        throw Error(ErrorKind::domain, "t = " + format_number(t[i]) + " (sample " + std::to_string(i) +
-                                           ") is outside the domain [" + format_number(domain_a_) + ", " +
-                                           format_number(domain_b_) + "]", i);
+        throw Error(ErrorKind::domain,
+                    "t = " + format_number(t[i]) + " (sample " + std::to_string(i) + ") is outside the domain [" +
+                        format_number(domain_a_) + ", " + format_number(domain_b_) + "]",
+                    i);
       }
     }
   }
@@ -383,13 +386,20 @@ void Evaluator::record_and_submit(Slot& slot, const Job& job, std::size_t first,
     using Real = decltype(real);
     const std::uint64_t first64 = first;
     const std::uint64_t total64 = job.total;
-    const PushConstants<Real> constants{static_cast<Real>(job.range_a),  static_cast<Real>(job.range_b),
-                                        static_cast<Real>(job.step),     static_cast<Real>(domain_a_),
-                                        static_cast<Real>(domain_b_),    static_cast<std::uint32_t>(count),
-                                        static_cast<std::uint32_t>(first64), static_cast<std::uint32_t>(first64 >> 32),
-                                        static_cast<std::uint32_t>(total64), static_cast<std::uint32_t>(total64 >> 32),
-                                        job.explicit_positions ? 1u : 0u, job.extrapolation,
-                                        static_cast<std::uint32_t>(intervals_), periodic_ ? 1u : 0u};
+    const PushConstants<Real> constants{static_cast<Real>(job.range_a),
+                                        static_cast<Real>(job.range_b),
+                                        static_cast<Real>(job.step),
+                                        static_cast<Real>(domain_a_),
+                                        static_cast<Real>(domain_b_),
+                                        static_cast<std::uint32_t>(count),
+                                        static_cast<std::uint32_t>(first64),
+                                        static_cast<std::uint32_t>(first64 >> 32),
+                                        static_cast<std::uint32_t>(total64),
+                                        static_cast<std::uint32_t>(total64 >> 32),
+                                        job.explicit_positions ? 1u : 0u,
+                                        job.extrapolation,
+                                        static_cast<std::uint32_t>(intervals_),
+                                        periodic_ ? 1u : 0u};
     vk.vkCmdPushConstants(command, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof constants, &constants);
   };
   if (precision_ == Precision::f64) {

@@ -17,12 +17,12 @@ namespace bspline::vulkan {
 
 // Why a Vulkan operation failed, for callers that fall back (e.g. to the CPU).
 enum class Failure {
-  no_loader,     // the Vulkan loader library cannot be loaded
-  no_device,     // no physical device (or none that matches the selector)
-  unsupported,   // the device lacks something needed (e.g. shaderFloat64 for --precision f64)
-  out_of_memory, // host or device memory exhausted
+  no_loader,      // the Vulkan loader library cannot be loaded
+  no_device,      // no physical device (or none that matches the selector)
+  unsupported,    // the device lacks something needed (e.g. shaderFloat64 for --precision f64)
+  out_of_memory,  // host or device memory exhausted
   device_lost,
-  vulkan,        // any other Vulkan error
+  vulkan,  // any other Vulkan error
 };
 
 // The error value of this library: a Failure, the VkResult where there is one, a message.
@@ -105,6 +105,8 @@ class Context {
 
   VkInstance instance_ = VK_NULL_HANDLE;
   VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  PFN_vkDestroyInstance destroy_instance_ = nullptr;
+  PFN_vkDestroyDebugUtilsMessengerEXT destroy_messenger_ = nullptr;
   std::function<void(Severity, std::string_view)>* message_sink_ = nullptr;  // owned, stable address
   VkPhysicalDevice physical_device_ = VK_NULL_HANDLE;
   VkDevice device_ = VK_NULL_HANDLE;

@@ -28,7 +28,7 @@ enum class Precision { f32, f64 };
 enum class Kernel { evaluate, write_only };
 
 struct EvaluatorOptions {
-  std::size_t chunk_samples = 0;     // 0: as large as the limits and `chunk_bytes` allow
+  std::size_t chunk_samples = 0;       // 0: as large as the limits and `chunk_bytes` allow
   std::size_t chunk_bytes = 32 << 20;  // per output buffer (two are in flight)
   std::uint32_t workgroup_size = 64;
   Kernel kernel = Kernel::evaluate;
@@ -39,9 +39,9 @@ struct EvaluatorOptions {
 using SampleSink = std::function<void(std::size_t first, std::span<const double> values)>;
 
 struct EvaluatorStats {
-  double pipeline_seconds = 0;       // creating compute pipelines (first use of a derivative order)
-  double first_chunk_seconds = 0;    // from the last job's start to its first chunk delivered
-  std::size_t chunks = 0;            // in the last job
+  double pipeline_seconds = 0;     // creating compute pipelines (first use of a derivative order)
+  double first_chunk_seconds = 0;  // from the last job's start to its first chunk delivered
+  std::size_t chunks = 0;          // in the last job
 };
 
 class Evaluator {

@@ -1,0 +1,289 @@
+// The Vulkan evaluator on lavapipe (VK_DRIVER_FILES, set by ctest), cross-checked against the
+// CPU path, with the validation layer (synchronization validation on) failing the test on any
+// warning or error it reports from vkCreateInstance on.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+
+#include "bspline/error.hpp"
+#include "bspline/interpolate.hpp"
+#include "bspline/vulkan/context.hpp"
+#include "bspline/vulkan/evaluator.hpp"
+#include "oracles.hpp"
+
+using namespace bspline;
+using namespace bspline::vulkan;
+
+namespace {
+
+class Vulkan : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    messages_ = new std::vector<std::string>;
+    ContextOptions options;
+    options.validation = true;
+    options.on_message = [](Severity severity, std::string_view message) {
+      if (severity != Severity::info) messages_->push_back(std::string(message));
+    };
+    context_ = new Context(options);
+  }
+  static void TearDownTestSuite() {
+    delete context_;
+    context_ = nullptr;
+    EXPECT_TRUE(messages_->empty()) << "validation messages while destroying the context: " << messages_->front();
+    delete messages_;
+  }
+  void TearDown() override {
+    for (const std::string& m : *messages_) ADD_FAILURE() << "validation: " << m;
+    messages_->clear();
+  }
+  static Context* context_;
+  static std::vector<std::string>* messages_;
+};
+Context* Vulkan::context_ = nullptr;
+std::vector<std::string>* Vulkan::messages_ = nullptr;
+
+std::vector<double> closed(std::vector<double> p, std::size_t d) {
+  std::copy_n(p.begin(), d, p.end() - static_cast<std::ptrdiff_t>(d));
+  return p;
+}
+
+Boundary clamped_for(int degree, std::size_t d) {
+  std::vector<EndCondition> conditions;
+  for (int k = 0; k < degree - 1; ++k) {
+    conditions.push_back({k % 2 == 0 ? End::left : End::right, k / 2 + 1, std::vector<double>(d, 0.3 * (k + 1))});
+  }
+  return Boundary::explicit_conditions(conditions);
+}
+
+// Positions that cover what matters: a uniform sweep past both ends, every knot, both ends
+// exactly, and random points inside and outside.
+std::vector<double> positions_for(const std::vector<double>& t, unsigned seed) {
+  std::vector<double> x;
+  const double a = t.front();
+  const double b = t.back();
+  for (int i = 0; i <= 200; ++i) x.push_back(a - 1.5 + (b - a + 3.0) * i / 200.0);
+  x.insert(x.end(), t.begin(), t.end());
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> where(a - 2, b + 2);
+  for (int i = 0; i < 200; ++i) x.push_back(where(random));
+  return x;
+}
+
+struct Worst {
+  double error = 0;
+};
+
+// max |gpu - cpu| / max(max|p|, max|cpu|) over every sample and component.
+double relative_difference(const std::vector<double>& gpu, const std::vector<double>& cpu,
+                           const std::vector<double>& p) {
+  double scale = 0;
+  for (double v : p) scale = std::max(scale, std::abs(v));
+  for (double v : cpu) {
+    if (std::isfinite(v)) scale = std::max(scale, std::abs(v));
+  }
+  double worst = 0;
+  for (std::size_t i = 0; i < cpu.size(); ++i) {
+    if (std::isnan(cpu[i]) || std::isnan(gpu[i])) {
+      EXPECT_EQ(std::isnan(cpu[i]), std::isnan(gpu[i])) << i;
+      continue;
+    }
+    worst = std::max(worst, std::abs(gpu[i] - cpu[i]) / scale);
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_F(Vulkan, DeviceIsDescribed) {
+  EXPECT_FALSE(context_->info().name.empty());
+  EXPECT_GT(context_->info().max_storage_buffer_range, 0u);
+  EXPECT_GT(context_->info().max_workgroup_count_x, 0u);
+  const std::vector<DeviceInfo> devices = Context::list_devices();
+  ASSERT_FALSE(devices.empty());
+  EXPECT_EQ(devices[context_->info().index].name, context_->info().name);
+}
+
+TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
+  double worst64 = 0;
+  double worst32 = 0;
+  double worst32_exact = 0;
+  double worst32_extended = 0;
+  const bool float64 = context_->info().float64;
+  for (int degree = 1; degree <= 7; ++degree) {
+    for (std::size_t d = 1; d <= 4; ++d) {
+      const std::size_t count = 14;  // m = 13, odd: even-degree periodic is solvable too
+      const std::vector<double> t =
+          oracle::irregular_t(count, 10u * static_cast<unsigned>(degree) + static_cast<unsigned>(d), -2.0);
+      const std::vector<double> p =
+          oracle::random_values(count * d, 7u * static_cast<unsigned>(degree) + static_cast<unsigned>(d));
+      std::vector<std::pair<Boundary, std::vector<double>>> problems = {{clamped_for(degree, d), p},
+                                                                        {Boundary::periodic(), closed(p, d)}};
+      if (degree % 2 == 1) problems.push_back({Boundary::natural(), p});
+      for (const auto& [boundary, values] : problems) {
+        const Spline spline = interpolate({t, values, d}, degree, boundary);
+        const std::vector<double> x = positions_for(t, static_cast<unsigned>(degree * 100 + static_cast<int>(d)));
+        std::vector<Extrapolation> modes = {Extrapolation::extend, Extrapolation::clamp, Extrapolation::nan};
+        if (spline.periodic()) modes = {Extrapolation::periodic, Extrapolation::nan};
+        std::optional<Evaluator> evaluator64;
+        if (float64) evaluator64.emplace(*context_, spline, Precision::f64);
+        Evaluator evaluator32(*context_, spline, Precision::f32);
+        auto to_float = [](std::span<const double> v) {
+          std::vector<double> r(v.begin(), v.end());
+          for (double& x : r) x = static_cast<float>(x);
+          return r;
+        };
+        // (Periodic splines keep exact knots here: their rounded extension is no longer periodic.)
+        const Spline rounded = spline.periodic() ? spline
+                                                 : Spline(spline.degree(), spline.dimension(), to_float(spline.knots()),
+                                                          to_float(spline.coefficients()), spline.boundary());
+        for (Extrapolation mode : modes) {
+          for (int order = 0; order <= degree + 1; ++order) {
+            SCOPED_TRACE("degree " + std::to_string(degree) + ", d = " + std::to_string(d) + ", " +
+                         to_string(boundary) + ", " + std::string(to_string(mode)) + ", order " +
+                         std::to_string(order));
+            std::vector<double> cpu(x.size() * d);
+            spline.evaluate(x, cpu, order, mode);
+            if (evaluator64) {
+              worst64 = std::max(worst64, relative_difference(evaluator64->evaluate_at(x, order, mode), cpu, values));
+            }
+            if (order <= 2) {  // f32 for the orders renderers use: positions, tangents, curvature
+              const std::vector<double> gpu32 = evaluator32.evaluate_at(x, order, mode);
+              // What the float32 shader computes with: knots, coefficients and t rounded to float.
+              // Against that, the difference is the arithmetic alone; against the exact spline it
+              // also holds the rounding of the inputs, which derivatives amplify (and which can
+              // move a sample at a knot across a jump of the n-th derivative).
+              std::vector<double> x32(x.size());
+              for (std::size_t i = 0; i < x.size(); ++i) x32[i] = static_cast<float>(x[i]);
+              std::vector<double> cpu32(x.size() * d);
+              rounded.evaluate(x32, cpu32, order, mode);
+              // Continuing a degree-7 piece two intervals past the end cancels digits in float:
+              // those samples are measured apart (extend mode, outside the domain).
+              std::vector<double> in_gpu, in_cpu, out_gpu, out_cpu;
+              const std::vector<double>& reference = spline.periodic() ? cpu : cpu32;
+              for (std::size_t i = 0; i < x.size(); ++i) {
+                const bool outside = mode == Extrapolation::extend && (x[i] < t.front() || x[i] > t.back());
+                (outside ? out_gpu : in_gpu)
+                    .insert((outside ? out_gpu : in_gpu).end(), gpu32.begin() + i * d, gpu32.begin() + (i + 1) * d);
+                (outside ? out_cpu : in_cpu)
+                    .insert((outside ? out_cpu : in_cpu).end(), reference.begin() + i * d,
+                            reference.begin() + (i + 1) * d);
+              }
+              if (!spline.periodic() || order < degree) {
+                worst32 = std::max(worst32, relative_difference(in_gpu, in_cpu, values));
+                worst32_extended = std::max(worst32_extended, relative_difference(out_gpu, out_cpu, values));
+              }
+              if (order < degree) worst32_exact = std::max(worst32_exact, relative_difference(gpu32, cpu, values));
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_LE(worst64, 1e-12);
+  EXPECT_LE(worst32, 1e-5);
+  EXPECT_LE(worst32_extended, 1e-3);
+  std::printf(
+      "[ measured ] max relative difference to the CPU: float64 %.3g; float32 %.3g against float-rounded inputs "
+      "(%.3g extending up to two intervals past the ends), %.3g against the exact spline (orders below the degree)\n",
+      worst64, worst32, worst32_extended, worst32_exact);
+}
+
+TEST_F(Vulkan, UniformSamplesMatchTheCpuGrid) {
+  const std::vector<double> t = oracle::irregular_t(40, 3);
+  const std::vector<double> p = oracle::random_values(40 * 2, 4);
+  const Spline spline = interpolate({t, p, 2}, 3, Boundary::natural());
+  const std::size_t count = 10001;
+  const double a = t.front() - 1;
+  const double b = t.back() + 1;
+  std::vector<double> x(count);
+  const double step = (b - a) / static_cast<double>(count - 1);
+  for (std::size_t i = 0; i < count; ++i) x[i] = static_cast<double>(i) * step + a;
+  x.back() = b;
+  std::vector<double> cpu(count * 2);
+  spline.evaluate(x, cpu, 1);
+  for (Precision precision : {Precision::f64, Precision::f32}) {
+    if (precision == Precision::f64 && !context_->info().float64) continue;
+    Evaluator evaluator(*context_, spline, precision);
+    std::vector<double> gpu(count * 2);
+    std::size_t next = 0;
+    evaluator.evaluate_uniform(count, a, b, 1, {}, [&](std::size_t first, std::span<const double> values) {
+      EXPECT_EQ(first, next);  // chunks arrive in order
+      std::copy(values.begin(), values.end(), gpu.begin() + static_cast<std::ptrdiff_t>(first * 2));
+      next = first + values.size() / 2;
+    });
+    EXPECT_EQ(next, count);
+    EXPECT_LE(relative_difference(gpu, cpu, p), precision == Precision::f64 ? 1e-12 : 1e-5);
+  }
+}
+
+TEST_F(Vulkan, SmallChunksGiveIdenticalResults) {
+  const std::vector<double> t = oracle::irregular_t(60, 8);
+  const std::vector<double> p = oracle::random_values(60 * 3, 9);
+  const Spline spline = interpolate({t, p, 3}, 5, Boundary::natural());
+  const Precision precision = context_->info().float64 ? Precision::f64 : Precision::f32;
+  auto run = [&](std::size_t chunk) {
+    EvaluatorOptions options;
+    options.chunk_samples = chunk;
+    Evaluator evaluator(*context_, spline, precision, options);
+    std::vector<double> out;
+    std::size_t chunks = 0;
+    evaluator.evaluate_uniform(5003, t.front(), t.back(), 2, {}, [&](std::size_t, std::span<const double> values) {
+      out.insert(out.end(), values.begin(), values.end());
+      ++chunks;
+    });
+    const std::vector<double> at = evaluator.evaluate_at(positions_for(t, 5), 0);
+    out.insert(out.end(), at.begin(), at.end());
+    return std::make_pair(out, chunks);
+  };
+  const auto [whole, one] = run(0);
+  const auto [pieces, many] = run(7);
+  EXPECT_EQ(one, 1u);
+  EXPECT_EQ(many, (5003 + 6) / 7);
+  EXPECT_EQ(whole, pieces);  // bit for bit
+}
+
+TEST_F(Vulkan, ExtrapolationErrorIsRefusedBeforeAnyWork) {
+  const Spline spline = interpolate({oracle::seed_t, oracle::seed_p, 1});
+  Evaluator evaluator(*context_, spline, Precision::f32);
+  bool called = false;
+  const auto sink = [&](std::size_t, std::span<const double>) { called = true; };
+  EXPECT_THROW(evaluator.evaluate_uniform(10, 0, 13, 0, Extrapolation::error, sink), Error);
+  const std::vector<double> x = {1, 2, 12.5};
+  EXPECT_THROW(evaluator.evaluate_at(x, 0, Extrapolation::error, sink), Error);
+  EXPECT_THROW(evaluator.evaluate_uniform(10, 0, 12, -1, {}, sink), Error);
+  EXPECT_FALSE(called);
+  EXPECT_NO_THROW(evaluator.evaluate_uniform(10, 0, 12, 0, Extrapolation::error, sink));
+  EXPECT_TRUE(called);
+}
+
+TEST(VulkanAbsent, NoLoaderIsAnErrorValue) {
+  ContextOptions options;
+  options.loader = "/nonexistent/libvulkan.so.1";
+  try {
+    Context context(options);
+    FAIL() << "expected no loader";
+  } catch (const VulkanError& e) {
+    EXPECT_EQ(e.failure(), Failure::no_loader);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/libvulkan.so.1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(VulkanAbsent, UnknownDeviceIsAnErrorValue) {
+  ContextOptions options;
+  options.device = "no such device name";
+  try {
+    Context context(options);
+    FAIL() << "expected no device";
+  } catch (const VulkanError& e) {
+    EXPECT_EQ(e.failure(), Failure::no_device);
+    EXPECT_NE(std::string(e.what()).find("no such device name"), std::string::npos) << e.what();
+  }
+  options.device = "99";
+  EXPECT_THROW(Context{options}, VulkanError);
+}
