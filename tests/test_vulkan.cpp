@@ -135,7 +135,7 @@ TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
         Evaluator evaluator32(*context_, spline, Precision::f32);
         auto to_float = [](std::span<const double> v) {
           std::vector<double> r(v.begin(), v.end());
-          for (double& x : r) x = static_cast<float>(x);
+          for (double& value : r) value = static_cast<float>(value);
           return r;
         };
         // (Periodic splines keep exact knots here: their rounded extension is no longer periodic.)
