@@ -130,8 +130,10 @@ Evaluator::Evaluator(const Context& context, const Spline& spline, Precision pre
     // Chunks: within maxStorageBufferRange, maxComputeWorkGroupCount.x groups and chunk_bytes.
     const std::size_t per_sample = dimension_ * real_size_;
     options_.workgroup_size = std::clamp<std::uint32_t>(options_.workgroup_size, 1, info.max_workgroup_size_x);
+    options_.samples_per_invocation = std::max<std::uint32_t>(options_.samples_per_invocation, 1);
     chunk_samples_ = std::min({static_cast<std::size_t>(info.max_storage_buffer_range / per_sample),
-                               static_cast<std::size_t>(info.max_workgroup_count_x) * options_.workgroup_size,
+                               static_cast<std::size_t>(info.max_workgroup_count_x) * options_.workgroup_size *
+                                   options_.samples_per_invocation,
                                std::max<std::size_t>(options_.chunk_bytes / per_sample, 1)});
     if (options_.chunk_samples > 0) chunk_samples_ = std::min(chunk_samples_, options_.chunk_samples);
     chunk_samples_ = std::max<std::size_t>(chunk_samples_, 1);
@@ -223,12 +225,14 @@ VkPipeline Evaluator::pipeline(int order) {
   const auto found = pipelines_.find(order);
   if (found != pipelines_.end()) return found->second;
   const auto start = Clock::now();
-  // Specialization constants 0..3: degree, dimension, derivative order, workgroup size.
-  const std::int32_t constants[4] = {degree_, static_cast<std::int32_t>(dimension_), order,
-                                     static_cast<std::int32_t>(options_.workgroup_size)};
-  VkSpecializationMapEntry entries[4];
-  for (std::uint32_t i = 0; i < 4; ++i) entries[i] = {i, i * 4, 4};
-  VkSpecializationInfo specialization{4, entries, sizeof constants, constants};
+  // Specialization constants 0..4: degree, dimension, derivative order, workgroup size, samples
+  // per invocation.
+  const std::int32_t constants[5] = {degree_, static_cast<std::int32_t>(dimension_), order,
+                                     static_cast<std::int32_t>(options_.workgroup_size),
+                                     static_cast<std::int32_t>(options_.samples_per_invocation)};
+  VkSpecializationMapEntry entries[5];
+  for (std::uint32_t i = 0; i < 5; ++i) entries[i] = {i, i * 4, 4};
+  VkSpecializationInfo specialization{5, entries, sizeof constants, constants};
   VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
   info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
   info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
@@ -407,7 +411,8 @@ void Evaluator::record_and_submit(Slot& slot, const Job& job, std::size_t first,
   } else {
     push(float{});
   }
-  const auto groups = static_cast<std::uint32_t>((count + options_.workgroup_size - 1) / options_.workgroup_size);
+  const std::size_t per_group = static_cast<std::size_t>(options_.workgroup_size) * options_.samples_per_invocation;
+  const auto groups = static_cast<std::uint32_t>((count + per_group - 1) / per_group);
   vk.vkCmdDispatch(command, groups, 1, 1);
   VkMemoryBarrier after{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   after.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;

@@ -1,0 +1,118 @@
+// The Vulkan evaluator's figures, all on one device in one run: uniform sampling of an
+// m = 1e6 natural cubic (the data of bench_core) in float32 and float64, beside the
+// write-only shader (the device's write bound) and the single-thread CPU path; the pipeline
+// creation time and the first-dispatch latency; and a 1e9-sample float32 stream with its peak
+// memory. Usage: bench_vulkan [samples = 1e8] [--device SELECTOR] [--billion]
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "bspline/interpolate.hpp"
+#include "bspline/vulkan/context.hpp"
+#include "bspline/vulkan/evaluator.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace bspline;
+
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+double peak_rss_gib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / (1024.0 * 1024.0);
+}
+
+// Streams `count` uniform samples through the evaluator; returns samples per second.
+double stream(vulkan::Evaluator& evaluator, std::size_t count, double a, double b, double& checksum) {
+  const auto start = Clock::now();
+  evaluator.evaluate_uniform(count, a, b, 0, {}, [&](std::size_t, std::span<const double> values) {
+    checksum += values[values.size() / 2];
+  });
+  return static_cast<double>(count) / seconds_since(start);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::size_t samples = 100000000;
+  std::string selector = "auto";
+  bool billion = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--device") == 0 && i + 1 < argc) {
+      selector = argv[++i];
+    } else if (std::strcmp(argv[i], "--billion") == 0) {
+      billion = true;
+    } else {
+      samples = static_cast<std::size_t>(std::strtod(argv[i], nullptr));
+    }
+  }
+  const std::size_t m = 1000000;
+  std::vector<double> t(m + 1), p(m + 1);
+  for (std::size_t i = 0; i <= m; ++i) {
+    const double x = static_cast<double>(i);
+    t[i] = x + 0.5 * std::sin(x);
+    p[i] = std::sin(t[i] / 7) + 0.1 * std::cos(3 * t[i]);
+  }
+  const Spline spline = interpolate({t, p, 1}, 3, Boundary::natural());
+  const double a = spline.domain_begin();
+  const double b = spline.domain_end();
+
+  vulkan::ContextOptions options;
+  options.device = selector;
+  const vulkan::Context context(options);
+  const vulkan::DeviceInfo& info = context.info();
+  std::printf("device: %s (%s, Vulkan %s)\n", info.name.c_str(), std::string(vulkan::type_name(info.type)).c_str(),
+              vulkan::api_version_text(info.api_version).c_str());
+  std::printf("job: %zu uniform samples of an m = %zu natural cubic, values back into host memory\n", samples, m);
+  double checksum = 0;
+  for (vulkan::Precision precision : {vulkan::Precision::f32, vulkan::Precision::f64}) {
+    if (precision == vulkan::Precision::f64 && !info.float64) continue;
+    const char* name = precision == vulkan::Precision::f32 ? "float32" : "float64";
+    vulkan::EvaluatorOptions write_options;
+    write_options.kernel = vulkan::Kernel::write_only;
+    vulkan::Evaluator writer(context, spline, precision, write_options);
+    vulkan::Evaluator evaluator(context, spline, precision);
+    stream(evaluator, 1000, a, b, checksum);  // pipeline creation and a first small dispatch
+    const double pipeline = evaluator.stats().pipeline_seconds;
+    const double first = evaluator.stats().first_chunk_seconds;
+    stream(writer, 1000, a, b, checksum);
+    const double write_rate = stream(writer, samples, a, b, checksum);
+    const double rate = stream(evaluator, samples, a, b, checksum);
+    std::printf("%s  cubic %8.1f Msamples/s   write-only %8.1f Msamples/s   ratio %5.1f%%   "
+                "(pipeline %.1f ms, first dispatch of 1000 samples %.2f ms, %zu samples a chunk)\n",
+                name, rate / 1e6, write_rate / 1e6, 100 * rate / write_rate, pipeline * 1e3, (first - pipeline) * 1e3,
+                evaluator.chunk_samples());
+  }
+  // The CPU path, one thread, same samples.
+  {
+    const std::size_t chunk = 1 << 16;
+    std::vector<double> x(chunk), y(chunk);
+    const double step = (b - a) / static_cast<double>(samples - 1);
+    const auto start = Clock::now();
+    for (std::size_t first = 0; first < samples; first += chunk) {
+      const std::size_t n = std::min(chunk, samples - first);
+      for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<double>(first + i) * step + a;
+      spline.evaluate(std::span<const double>(x.data(), n), std::span<double>(y.data(), n));
+      checksum += y[n / 2];
+    }
+    std::printf("CPU     cubic %8.1f Msamples/s   (single thread, float64)\n",
+                static_cast<double>(samples) / seconds_since(start) / 1e6);
+  }
+  if (billion) {
+    vulkan::Evaluator evaluator(context, spline, vulkan::Precision::f32);
+    const std::size_t count = 1000000000;
+    const double rate = stream(evaluator, count, a, b, checksum);
+    std::printf("1e9 samples float32: %.1f s, %.1f Msamples/s, %zu chunks, peak memory of the process %.2f GiB\n",
+                static_cast<double>(count) / rate, rate / 1e6, evaluator.stats().chunks, peak_rss_gib());
+  }
+  std::printf("checksum %.6g\n", checksum);
+  return 0;
+}
