@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <random>
@@ -12,6 +13,7 @@
 
 #include "bspline/error.hpp"
 #include "bspline/interpolate.hpp"
+#include "bspline/vulkan/buffer.hpp"
 #include "bspline/vulkan/context.hpp"
 #include "bspline/vulkan/evaluator.hpp"
 #include "oracles.hpp"
@@ -260,6 +262,32 @@ TEST_F(Vulkan, ExtrapolationErrorIsRefusedBeforeAnyWork) {
   EXPECT_FALSE(called);
   EXPECT_NO_THROW(evaluator.evaluate_uniform(10, 0, 12, 0, Extrapolation::error, sink));
   EXPECT_TRUE(called);
+}
+
+TEST_F(Vulkan, IntoADeviceBufferAtAnOffset) {
+  const std::vector<double> t = oracle::irregular_t(30, 21);
+  const std::vector<double> p = oracle::random_values(30 * 3, 22);
+  const Spline spline = interpolate({t, p, 3}, 3, Boundary::natural());
+  const Precision precision = context_->info().float64 ? Precision::f64 : Precision::f32;
+  Evaluator evaluator(*context_, spline, precision);
+  const std::size_t count = 777;
+  const VkDeviceSize offset = 256;  // a multiple of every device's minStorageBufferOffsetAlignment
+  const std::size_t real = precision == Precision::f64 ? 8 : 4;
+  Buffer buffer(*context_, offset + count * 3 * real, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+  std::memset(buffer.mapped(), 0xff, offset);
+  evaluator.evaluate_uniform_into(buffer.handle(), offset, count, t.front(), t.back(), 1);
+  std::vector<double> streamed;
+  evaluator.evaluate_uniform(count, t.front(), t.back(), 1, {}, [&](std::size_t, std::span<const double> values) {
+    streamed.insert(streamed.end(), values.begin(), values.end());
+  });
+  const auto* bytes = static_cast<const unsigned char*>(buffer.mapped());
+  for (std::size_t i = 0; i < count * 3; ++i) {
+    const double value = precision == Precision::f64 ? reinterpret_cast<const double*>(bytes + offset)[i]
+                                                     : reinterpret_cast<const float*>(bytes + offset)[i];
+    ASSERT_EQ(value, streamed[i]) << i;
+  }
+  EXPECT_EQ(bytes[0], 0xff);  // nothing before the offset
+  EXPECT_EQ(bytes[offset - 1], 0xff);
 }
 
 TEST(VulkanAbsent, NoLoaderIsAnErrorValue) {

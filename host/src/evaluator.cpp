@@ -304,6 +304,27 @@ std::vector<double> Evaluator::evaluate_at(std::span<const double> t, int order,
   return out;
 }
 
+void Evaluator::evaluate_uniform_into(VkBuffer buffer, VkDeviceSize offset, std::size_t count, double a, double b,
+                                      int order, std::optional<Extrapolation> mode) {
+  if (count > chunk_samples_) {
+    throw Error(ErrorKind::parameter, std::to_string(count) + " samples exceed one dispatch's " +
+                                          std::to_string(chunk_samples_) + " (use evaluate_uniform to stream)");
+  }
+  const Job job = make_job(a, b, count, false, order, mode);
+  if (mode.value_or(default_mode_) == Extrapolation::error && count > 0 &&
+      !(a >= domain_a_ && a <= domain_b_ && b >= domain_a_ && b <= domain_b_)) {
+    throw Error(ErrorKind::domain, "the range [" + format_number(a) + ", " + format_number(b) +
+                                       "] leaves the domain [" + format_number(domain_a_) + ", " +
+                                       format_number(domain_b_) + "]");
+  }
+  if (count == 0) return;
+  Slot& slot = *slots_.front();
+  const VkDescriptorBufferInfo destination{buffer, offset, count * dimension_ * real_size_};
+  record_and_submit(slot, job, 0, count, {}, &destination);
+  slot.busy = false;
+  check(context_->table().vkWaitForFences(context_->device(), 1, &slot.fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+}
+
 void Evaluator::run(const Job& job, std::span<const double> positions, const SampleSink& sink) {
   const auto start = Clock::now();
   stats_.chunks = 0;
@@ -325,7 +346,7 @@ void Evaluator::run(const Job& job, std::span<const double> positions, const Sam
       next_slot = (next_slot + 1) % slots_.size();
       if (slot.busy) deliver_timed(slot);  // the other slot's chunk computes meanwhile
       const std::size_t count = std::min(chunk_samples_, job.total - first);
-      record_and_submit(slot, job, first, count, positions);
+      record_and_submit(slot, job, first, count, positions, nullptr);
       ++stats_.chunks;
     }
     for (std::size_t k = 0; k < slots_.size(); ++k) {  // drain, oldest first
@@ -342,7 +363,7 @@ void Evaluator::run(const Job& job, std::span<const double> positions, const Sam
 }
 
 void Evaluator::record_and_submit(Slot& slot, const Job& job, std::size_t first, std::size_t count,
-                                  std::span<const double> positions) {
+                                  std::span<const double> positions, const VkDescriptorBufferInfo* destination) {
   const VolkDeviceTable& vk = context_->table();
   const VkDevice device = context_->device();
   if (job.explicit_positions) {
@@ -360,7 +381,7 @@ void Evaluator::record_and_submit(Slot& slot, const Job& job, std::size_t first,
       {knots_.handle(), 0, VK_WHOLE_SIZE},
       {coefficients_.handle(), 0, VK_WHOLE_SIZE},
       {job.explicit_positions ? slot.positions.handle() : knots_.handle(), 0, VK_WHOLE_SIZE},
-      {slot.values.handle(), 0, VK_WHOLE_SIZE}};
+      destination != nullptr ? *destination : VkDescriptorBufferInfo{slot.values.handle(), 0, VK_WHOLE_SIZE}};
   VkWriteDescriptorSet writes[4];
   for (std::uint32_t b = 0; b < 4; ++b) {
     writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
@@ -416,7 +437,12 @@ void Evaluator::record_and_submit(Slot& slot, const Job& job, std::size_t first,
   vk.vkCmdDispatch(command, groups, 1, 1);
   VkMemoryBarrier after{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   after.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-  if (slot.staging.handle() != VK_NULL_HANDLE) {
+  if (destination != nullptr) {  // the caller's buffer: available to any later use on the device or host
+    after.dstAccessMask = VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT | VK_ACCESS_HOST_READ_BIT;
+    vk.vkCmdPipelineBarrier(command, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                            VK_PIPELINE_STAGE_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &after, 0, nullptr,
+                            0, nullptr);
+  } else if (slot.staging.handle() != VK_NULL_HANDLE) {
     after.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
     vk.vkCmdPipelineBarrier(command, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &after,
                             0, nullptr, 0, nullptr);

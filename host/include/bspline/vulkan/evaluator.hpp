@@ -66,6 +66,14 @@ class Evaluator {
   // Collects evaluate_at into a vector (t.size() x dimension).
   std::vector<double> evaluate_at(std::span<const double> t, int order = 0, std::optional<Extrapolation> mode = {});
 
+  // The uniform samples straight into a device buffer: count x dimension values of the
+  // evaluator's precision, packed, at `offset` (a multiple of minStorageBufferOffsetAlignment;
+  // the buffer needs VK_BUFFER_USAGE_STORAGE_BUFFER_BIT), in one dispatch (count <=
+  // chunk_samples()). Returns when they are written; they are then available to any later
+  // use of the buffer on this device or the host.
+  void evaluate_uniform_into(VkBuffer buffer, VkDeviceSize offset, std::size_t count, double a, double b, int order = 0,
+                             std::optional<Extrapolation> mode = {});
+
   std::size_t chunk_samples() const noexcept { return chunk_samples_; }
   Precision precision() const noexcept { return precision_; }
   const EvaluatorStats& stats() const noexcept { return stats_; }
@@ -77,7 +85,7 @@ class Evaluator {
   void run(const Job& job, std::span<const double> positions, const SampleSink& sink);
   VkPipeline pipeline(int order);
   void record_and_submit(Slot& slot, const Job& job, std::size_t first, std::size_t count,
-                         std::span<const double> positions);
+                         std::span<const double> positions, const VkDescriptorBufferInfo* destination);
   void deliver(Slot& slot, const SampleSink& sink);
   Job make_job(double a, double b, std::size_t total, bool explicit_positions, int order,
                std::optional<Extrapolation> mode) const;
