@@ -79,6 +79,22 @@ std::string csv_header(std::size_t dimension) {
   return header;
 }
 
+// float32 carries t with 24 bits: over a long domain of short intervals that leaves little for
+// the position inside an interval, and the values lose digits. Say so rather than let it pass.
+void warn_float32_resolution(const Spline& spline) {
+  const std::span<const double> knots = spline.knots();
+  double shortest = knots.back() - knots.front();
+  for (std::size_t i = 1; i < knots.size(); ++i) shortest = std::min(shortest, knots[i] - knots[i - 1]);
+  const double magnitude = std::max(std::abs(knots.front()), std::abs(knots.back()));
+  const double resolution = magnitude * 0x1p-24;
+  if (resolution > 1e-5 * shortest) {
+    std::fprintf(stderr,
+                 "bspline: note: float32 resolves t to %.3g here, %.2g of the shortest interval: expect errors of that "
+                 "order (--precision f64 does not lose them)\n",
+                 resolution, resolution / shortest);
+  }
+}
+
 // The Vulkan device for --device, or nothing for the CPU. `auto` falls back to the CPU with a
 // one-line note when there is no loader or no device; gpu and gpu:N make that an error.
 std::optional<vulkan::Context> open_device(const std::string& device) {
@@ -181,6 +197,7 @@ void run_sample(const SampleOptions& options) {
                                                                                               : vulkan::Precision::f64;
   std::optional<vulkan::Evaluator> evaluator;
   if (device) evaluator.emplace(*device, spline, precision);
+  if (evaluator && precision == vulkan::Precision::f32) warn_float32_resolution(spline);
 
   OutputFile file(options.output);
   SampleWriter writer(file, format, spline.dimension(), total, csv_header(spline.dimension()));
