@@ -79,8 +79,9 @@ void main() {
   const REAL period = b - a;
   const uint first_span = uint(DEGREE);
   const REAL spans_per_unit = REAL(job.intervals) / period;
+  const uint last_span = uint(knots.length()) - first_span - 2u;
   uint hint = first_span;
-  uint cached_span = 0xffffffffu;  // the span whose reciprocals `inverse` holds
+  uint cached_span = 0xffffffffu;  // the span whose knots, coefficients and reciprocals are cached
   REAL inverse[RECIPROCALS > 0 ? RECIPROCALS : 1];
   REAL lambda[2 * DEGREE];
   REAL c[(DEGREE + 1) * DIMENSION];
@@ -124,13 +125,17 @@ void main() {
     }
     if (x == b && job.periodic != 0u) x = a;  // exact periodicity at the seam
 
-    // The hint: the previous sample's span if it is near, else where t would lie if the
-    // knots were uniform.
-    if (!(x >= knots[hint] && x < knots[hint + 2u])) {
+    // The span: the previous sample's, or the next one, read from the cached knots (lambda[n-1]
+    // is l_j); else a search from where t would lie if the knots were uniform.
+    uint j;
+    if (cached_span == hint && x >= lambda[DEGREE - 1] && (x < lambda[DEGREE] || hint == last_span)) {
+      j = hint;
+    } else if (cached_span == hint && hint < last_span && x >= lambda[DEGREE] && x < lambda[DEGREE + 1]) {
+      j = hint + 1u;
+    } else {
       const REAL guess = (x - a) * spans_per_unit;
-      hint = guess > REAL(0) ? first_span + uint(min(guess, REAL(job.intervals - 1u))) : first_span;
+      j = find_span(x, guess > REAL(0) ? first_span + uint(min(guess, REAL(job.intervals - 1u))) : first_span);
     }
-    const uint j = find_span(x, hint);
     hint = j;
 
     // A new span: its knots lambda[k] = l_{j-n+1+k}, k = 0..2n-1, its coefficients, and
