@@ -29,7 +29,7 @@ enum class Kernel { evaluate, write_only };
 
 struct EvaluatorOptions {
   std::size_t chunk_samples = 0;       // 0: as large as the limits and `chunk_bytes` allow
-  std::size_t chunk_bytes = 32 << 20;  // per output buffer (two are in flight)
+  std::size_t chunk_bytes = 8 << 20;  // per output buffer (two are in flight)
   std::uint32_t workgroup_size = 64;
   std::uint32_t samples_per_invocation = 8;  // consecutive samples one invocation evaluates
   Kernel kernel = Kernel::evaluate;
