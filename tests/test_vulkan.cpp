@@ -250,6 +250,24 @@ TEST_F(Vulkan, SmallChunksGiveIdenticalResults) {
   EXPECT_EQ(whole, pieces);  // bit for bit
 }
 
+TEST_F(Vulkan, StagedOutputEqualsDirectOutput) {
+  const std::vector<double> t = oracle::irregular_t(50, 31);
+  const std::vector<double> p = oracle::random_values(50 * 2, 32);
+  const Spline spline = interpolate({t, p, 2}, 4, clamped_for(4, 2));
+  auto run = [&](bool staged) {
+    EvaluatorOptions options;
+    options.force_staging = staged;
+    options.chunk_samples = 1000;
+    Evaluator evaluator(*context_, spline, Precision::f32, options);
+    std::vector<double> out;
+    evaluator.evaluate_uniform(4321, t.front() - 1, t.back() + 1, 1, {}, [&](std::size_t, std::span<const double> v) {
+      out.insert(out.end(), v.begin(), v.end());
+    });
+    return out;
+  };
+  EXPECT_EQ(run(true), run(false));
+}
+
 TEST_F(Vulkan, ExtrapolationErrorIsRefusedBeforeAnyWork) {
   const Spline spline = interpolate({oracle::seed_t, oracle::seed_p, 1});
   Evaluator evaluator(*context_, spline, Precision::f32);

@@ -147,6 +147,7 @@ Evaluator::Evaluator(const Context& context, const Spline& spline, Precision pre
                                          VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
       direct = direct || (flags & want) == want;
     }
+    direct = direct && !options.force_staging;
     for (std::uint32_t s = 0; s < slot_count; ++s) {
       auto slot = std::make_unique<Slot>();
       const VkDeviceSize bytes = chunk_samples_ * per_sample;

@@ -33,6 +33,9 @@ struct EvaluatorOptions {
   std::uint32_t workgroup_size = 64;
   std::uint32_t samples_per_invocation = 8;  // consecutive samples one invocation evaluates
   Kernel kernel = Kernel::evaluate;
+  // Output through a device-local buffer and a staging copy even where device-local memory is
+  // host-visible (as on discrete GPUs without it; lets lavapipe test that path).
+  bool force_staging = false;
 };
 
 // Receives consecutive chunks, in order: the index of the chunk's first sample and its values
