@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The performance figures of the README, side by side with SciPy in one run:
 #   bash bench/run.sh [BUILD_DIR]     (default build/, configured with -DCMAKE_BUILD_TYPE=Release)
-# Needs python3-scipy (Debian) for /usr/bin/python3. Single thread on both sides.
+# Needs python3-scipy (Debian) for /usr/bin/python3. Single thread on both sides (lavapipe uses
+# its own threads). BILLION=1 adds a 1e9-sample float32 stream.
 set -euo pipefail
 build=${1:-build}
 here=$(cd "$(dirname "$0")" && pwd)
@@ -26,13 +27,18 @@ echo "== bspline core (bench_core)"
 echo "== SciPy"
 py "$here/scipy_bench.py" 1000000
 
+echo "== Vulkan (bench_vulkan, on the device --device auto picks; VK_DRIVER_FILES selects lavapipe)"
+"$build/bench/bench_vulkan" 100000000 ${BILLION:+--billion}
+
 echo "== end to end: 10,000,000 samples of an m = 1e6 natural cubic to .f32"
 py "$here/scipy_bench.py" --points 1000000 "$work/pts.npy"
-ours=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 -o "$work/ours.f32")
+ours=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 --device cpu -o "$work/ours.f32")
+gpu32=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 --device gpu --precision f32 -o "$work/gpu32.f32")
+gpu64=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 --device gpu --precision f64 -o "$work/gpu64.f32")
 theirs=$(best_of_3 py "$here/scipy_bench.py" --job "$work/pts.npy" 10000000 "$work/scipy.f32")
-echo "bspline sample   ${ours} s"
+echo "bspline sample   ${ours} s (--device cpu), ${gpu32} s (--device gpu --precision f32), ${gpu64} s (--device gpu --precision f64)"
 echo "SciPy job        ${theirs} s   (python3 start-up, np.load, make_interp_spline, evaluate, tofile)"
-echo "speed-up         $(echo "$ours $theirs" | awk '{printf "%.2fx", $2 / $1}')"
+echo "speed-up         $(echo "$ours $gpu32 $gpu64 $theirs" | awk '{printf "%.2fx cpu, %.2fx gpu f32, %.2fx gpu f64", $4 / $1, $4 / $2, $4 / $3}')"
 if cmp -s "$work/ours.f32" "$work/scipy.f32"; then
   echo "outputs          identical, bit for bit"
 else
