@@ -9,7 +9,7 @@
 layout(constant_id = 0) const int DEGREE = 3;
 layout(constant_id = 1) const int DIMENSION = 1;
 layout(constant_id = 2) const int DERIVATIVE = 0;
-// Consecutive samples per invocation: like the CPU loop, a run reuses its span's knots and
+// Consecutive samples per invocation (the host sets 32): like the CPU loop, a run reuses its span's knots and
 // reciprocals, which on SIMD-on-CPU devices (lavapipe) saves most of the gathers.
 layout(constant_id = 4) const int RUN = 1;
 

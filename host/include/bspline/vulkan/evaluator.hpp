@@ -31,7 +31,7 @@ struct EvaluatorOptions {
   std::size_t chunk_samples = 0;       // 0: as large as the limits and `chunk_bytes` allow
   std::size_t chunk_bytes = 8 << 20;  // per output buffer (two are in flight)
   std::uint32_t workgroup_size = 64;
-  std::uint32_t samples_per_invocation = 8;  // consecutive samples one invocation evaluates
+  std::uint32_t samples_per_invocation = 32;  // consecutive samples one invocation evaluates
   Kernel kernel = Kernel::evaluate;
   // Output through a device-local buffer and a staging copy even where device-local memory is
   // host-visible (as on discrete GPUs without it; lets lavapipe test that path).
