@@ -5,9 +5,12 @@
 
 #include "bspline/error.hpp"
 #include "bspline/interpolate.hpp"
+#include "helpers.hpp"
 #include "oracles.hpp"
 
 using namespace bspline;
+using helpers::clamped_for;
+using helpers::closed;
 
 namespace {
 
@@ -26,23 +29,6 @@ double residual(const Spline& s, const std::vector<double>& t, const std::vector
   double worst = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, std::abs(f[i] - p[i]));
   return worst / max_abs(p);
-}
-
-// Values that close a periodic curve: p_m = p_0.
-std::vector<double> closed(std::vector<double> p, std::size_t d) {
-  std::copy_n(p.begin(), d, p.end() - static_cast<std::ptrdiff_t>(d));
-  return p;
-}
-
-Boundary clamped_for(int degree, std::size_t d) {
-  // n - 1 conditions split between the ends, orders 1, 2, ... at each.
-  std::vector<EndCondition> conditions;
-  for (int k = 0; k < degree - 1; ++k) {
-    std::vector<double> value(d);
-    for (std::size_t c = 0; c < d; ++c) value[c] = 0.25 * (k + 1) - 0.5 * static_cast<double>(c);
-    conditions.push_back({k % 2 == 0 ? End::left : End::right, k / 2 + 1, value});
-  }
-  return Boundary::explicit_conditions(conditions);
 }
 
 std::string error_of(auto&& call, ErrorKind kind) {

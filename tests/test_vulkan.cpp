@@ -16,9 +16,12 @@
 #include "bspline/vulkan/buffer.hpp"
 #include "bspline/vulkan/context.hpp"
 #include "bspline/vulkan/evaluator.hpp"
+#include "helpers.hpp"
 #include "oracles.hpp"
 
 using namespace bspline;
+using helpers::clamped_for;
+using helpers::closed;
 using namespace bspline::vulkan;
 
 namespace {
@@ -49,19 +52,6 @@ class Vulkan : public ::testing::Test {
 };
 Context* Vulkan::context_ = nullptr;
 std::vector<std::string>* Vulkan::messages_ = nullptr;
-
-std::vector<double> closed(std::vector<double> p, std::size_t d) {
-  std::copy_n(p.begin(), d, p.end() - static_cast<std::ptrdiff_t>(d));
-  return p;
-}
-
-Boundary clamped_for(int degree, std::size_t d) {
-  std::vector<EndCondition> conditions;
-  for (int k = 0; k < degree - 1; ++k) {
-    conditions.push_back({k % 2 == 0 ? End::left : End::right, k / 2 + 1, std::vector<double>(d, 0.3 * (k + 1))});
-  }
-  return Boundary::explicit_conditions(conditions);
-}
 
 // Positions that cover what matters: a uniform sweep past both ends, every knot, both ends
 // exactly, and random points inside and outside.

@@ -14,6 +14,17 @@
 
 namespace bspline {
 
+void require_inside(std::span<const double> t, double a, double b) {
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!(t[i] >= a && t[i] <= b)) {
+      throw Error(ErrorKind::domain,
+                  "t = " + format_number(t[i]) + " (sample " + std::to_string(i) + ") is outside the domain [" +
+                      format_number(a) + ", " + format_number(b) + "]",
+                  i);
+    }
+  }
+}
+
 Extrapolation parse_extrapolation(std::string_view name) {
   for (Extrapolation mode : {Extrapolation::extend, Extrapolation::clamp, Extrapolation::nan, Extrapolation::error,
                              Extrapolation::periodic}) {
@@ -196,16 +207,7 @@ void Spline::evaluate(std::span<const double> t, std::span<double> out, int orde
   }
   const double a = domain_begin();
   const double b = domain_end();
-  if (how == Extrapolation::error) {
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      if (!(t[i] >= a && t[i] <= b)) {
-        throw Error(ErrorKind::domain,
-                    "t = " + format_number(t[i]) + " (sample " + std::to_string(i) + ") is outside the domain [" +
-                        format_number(a) + ", " + format_number(b) + "]",
-                    i);
-      }
-    }
-  }
+  if (how == Extrapolation::error) require_inside(t, a, b);
   const std::size_t d = dimension_;
   const EvaluationJob job{knots_, coefficients_.data(), d, degree_, order, how, a, b, periodic(), intervals()};
   with_fixed_degree(degree_, [&]<int Degree>() { evaluate_samples<Degree>(job, t, out); });

@@ -270,30 +270,15 @@ Evaluator::Job Evaluator::make_job(double a, double b, std::size_t total, bool e
 void Evaluator::evaluate_uniform(std::size_t count, double a, double b, int order, std::optional<Extrapolation> mode,
                                  const SampleSink& sink) {
   const Job job = make_job(a, b, count, false, order, mode);
-  if (mode.value_or(default_mode_) == Extrapolation::error && count > 0) {
-    for (double t : {a, b}) {
-      if (!(t >= domain_a_ && t <= domain_b_)) {
-        throw Error(ErrorKind::domain, "t = " + format_number(t) + " is outside the domain [" +
-                                           format_number(domain_a_) + ", " + format_number(domain_b_) + "]");
-      }
-    }
-  }
+  const double ends[2] = {a, b};
+  if (mode.value_or(default_mode_) == Extrapolation::error && count > 0) require_inside(ends, domain_a_, domain_b_);
   run(job, {}, sink);
 }
 
 void Evaluator::evaluate_at(std::span<const double> t, int order, std::optional<Extrapolation> mode,
                             const SampleSink& sink) {
   const Job job = make_job(0, 0, t.size(), true, order, mode);
-  if (mode.value_or(default_mode_) == Extrapolation::error) {
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      if (!(t[i] >= domain_a_ && t[i] <= domain_b_)) {
-        throw Error(ErrorKind::domain,
-                    "t = " + format_number(t[i]) + " (sample " + std::to_string(i) + ") is outside the domain [" +
-                        format_number(domain_a_) + ", " + format_number(domain_b_) + "]",
-                    i);
-      }
-    }
-  }
+  if (mode.value_or(default_mode_) == Extrapolation::error) require_inside(t, domain_a_, domain_b_);
   run(job, t, sink);
 }
 
@@ -312,12 +297,8 @@ void Evaluator::evaluate_uniform_into(VkBuffer buffer, VkDeviceSize offset, std:
                                           std::to_string(chunk_samples_) + " (use evaluate_uniform to stream)");
   }
   const Job job = make_job(a, b, count, false, order, mode);
-  if (mode.value_or(default_mode_) == Extrapolation::error && count > 0 &&
-      !(a >= domain_a_ && a <= domain_b_ && b >= domain_a_ && b <= domain_b_)) {
-    throw Error(ErrorKind::domain, "the range [" + format_number(a) + ", " + format_number(b) +
-                                       "] leaves the domain [" + format_number(domain_a_) + ", " +
-                                       format_number(domain_b_) + "]");
-  }
+  const double ends[2] = {a, b};
+  if (mode.value_or(default_mode_) == Extrapolation::error && count > 0) require_inside(ends, domain_a_, domain_b_);
   if (count == 0) return;
   Slot& slot = *slots_.front();
   const VkDescriptorBufferInfo destination{buffer, offset, count * dimension_ * real_size_};

@@ -22,6 +22,10 @@ enum class Extrapolation {
   periodic,  // wrap into the domain by the period (default for periodic splines)
 };
 
+// Throws Error(domain) naming the first t outside [a, b] (or NaN) and its index; the check of
+// Extrapolation::error, shared by every evaluator.
+void require_inside(std::span<const double> t, double a, double b);
+
 // Parses "extend" | "clamp" | "nan" | "error" | "periodic"; throws Error(parameter) otherwise.
 Extrapolation parse_extrapolation(std::string_view name);
 std::string_view to_string(Extrapolation mode);

@@ -1,0 +1,30 @@
+// Small builders the test files share (problems to solve, not references: see oracles.hpp).
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+#include "bspline/boundary.hpp"
+
+namespace helpers {
+
+// The values with the last point set to the first: p_m = p_0, as periodic problems need.
+inline std::vector<double> closed(std::vector<double> p, std::size_t d) {
+  std::copy_n(p.begin(), d, p.end() - static_cast<std::ptrdiff_t>(d));
+  return p;
+}
+
+// n - 1 explicit conditions split between the ends, orders 1, 2, ... at each, with values that
+// differ by order and component.
+inline bspline::Boundary clamped_for(int degree, std::size_t d) {
+  std::vector<bspline::EndCondition> conditions;
+  for (int k = 0; k < degree - 1; ++k) {
+    std::vector<double> value(d);
+    for (std::size_t c = 0; c < d; ++c) value[c] = 0.25 * (k + 1) - 0.5 * static_cast<double>(c);
+    conditions.push_back({k % 2 == 0 ? bspline::End::left : bspline::End::right, k / 2 + 1, value});
+  }
+  return bspline::Boundary::explicit_conditions(conditions);
+}
+
+}  // namespace helpers
