@@ -77,6 +77,7 @@ struct Substitution {
   const std::int16_t* row_exponent;
   double* b;
   std::size_t runtime_columns;
+  double* z = nullptr;  // when set, back() also accumulates |M^-1| 1 (see residual_scale) here
 
   std::size_t columns() const { return FixedColumns > 0 ? FixedColumns : runtime_columns; }
 
@@ -105,6 +106,15 @@ struct Substitution {
     }
   }
 
+  // Step k of z = |M^-1| 1 (A = M^-1 U, M = L_{n-1} P_{n-1} ... L_0 P_0), taken from the last
+  // step to the first: |L_k^-1| then P_k. z[k] is still 1 here (later steps touch rows > k).
+  void accumulate_inverse_bound(std::size_t k) const {
+    const std::size_t below = std::min(kl, n - 1 - k);
+    for (std::size_t i = 1; i <= below; ++i) z[k + i] += std::abs(data[(k + i) * w + kl - i]);
+    const std::size_t p = k + pivot[k];
+    if (p != k) std::swap(z[k], z[p]);
+  }
+
   // Back substitution sums the far terms first and x_{k+1} last: only that last step lies on
   // the row-to-row dependency chain, which is what bounds the speed here.
   void back() const {
@@ -112,6 +122,7 @@ struct Substitution {
     for (std::size_t k = n; k-- > 0;) {
       const double* u = data + k * w + kl;  // u[o] = U(k, k + o), u[0] = 1 / U(k, k)
       const std::size_t right = std::min(kl + ku, n - 1 - k);
+      if (z != nullptr) accumulate_inverse_bound(k);
       double* bk = b + k * c;
       for (std::size_t j = 0; j < c; ++j) {
         double sum = bk[j];
@@ -141,8 +152,13 @@ BandedLU::BandedLU(BandedMatrix&& matrix, std::span<double> rhs, std::size_t col
     : a_(std::move(matrix)), pivot_(a_.size_), row_exponent_(a_.size_) {
   assert(rhs.empty() || rhs.size() == a_.size_ * columns);
   with_substitution(a_.data_.data(), a_.size_, static_cast<std::size_t>(a_.lower_), static_cast<std::size_t>(a_.upper_),
-                    a_.width_, pivot_.data(), row_exponent_.data(), rhs.data(), columns,
-                    [&](const auto& substitution) { factor(rhs.empty() ? nullptr : &substitution); });
+                    a_.width_, pivot_.data(), row_exponent_.data(), rhs.data(), columns, [&](auto substitution) {
+                      if (!rhs.empty()) {  // the residual bound's pass rides along the first solve
+                        inverse_bound_.assign(a_.size_, 1.0);
+                        substitution.z = inverse_bound_.data();
+                      }
+                      factor(rhs.empty() ? nullptr : &substitution);
+                    });
 }
 
 template <typename Substitution>
@@ -225,13 +241,15 @@ double BandedLU::residual_scale(std::size_t first_row, std::size_t last_row) con
   const double* data = a_.data_.data();
   // z = |M^-1| 1 for the elimination form A = M^-1 U, M = L_{n-1} P_{n-1} ... L_0 P_0:
   // apply |L_k^-1| then P_k from the last step to the first (z ends in the original row order).
-  detail::Vector<double> z(n, 1.0);
-  for (std::size_t k = n; k-- > 0;) {
-    const std::size_t below = std::min(kl, n - 1 - k);
-    for (std::size_t i = 1; i <= below; ++i) z[k + i] += std::abs(data[(k + i) * w + kl - i]) * z[k];
-    const std::size_t p = k + pivot_[k];
-    if (p != k) std::swap(z[k], z[p]);
+  detail::Vector<double> computed;
+  if (inverse_bound_.empty()) {  // not done along a first solve: its own pass
+    computed.assign(n, 1.0);
+    const Substitution<1> steps{
+        data,           n, kl, static_cast<std::size_t>(a_.upper_), w, pivot_.data(), row_exponent_.data(), nullptr, 1,
+        computed.data()};
+    for (std::size_t k = n; k-- > 0;) steps.accumulate_inverse_bound(k);
   }
+  const detail::Vector<double>& z = inverse_bound_.empty() ? computed : inverse_bound_;
   double worst = 0.0;
   for (std::size_t i = first_row; i < last_row; ++i) worst = std::max(worst, z[i] * power_of_two(row_exponent_[i]));
   // gamma_k = k u / (1 - k u), k = 3 x the longest inner product (band + fill); |U| row sums

@@ -80,6 +80,7 @@ class BandedLU {
   detail::Vector<std::uint8_t> pivot_;         // row swapped with row k is k + pivot_[k] (<= lower)
   detail::Vector<std::int16_t> row_exponent_;  // row i of A was multiplied by 2^-row_exponent_[i]
   double growth_ = 0.0;                        // max |U(i, j)| of the equilibrated matrix
+  detail::Vector<double> inverse_bound_;       // |M^-1| 1, from the first solve (see residual_scale)
 };
 
 // Factors a banded or cyclic matrix once and solves A x = b for any number of right-hand
