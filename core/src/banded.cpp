@@ -157,17 +157,27 @@ BandedLU::BandedLU(BandedMatrix&& matrix, std::span<double> rhs, std::size_t col
                         inverse_bound_.assign(a_.size_, 1.0);
                         substitution.z = inverse_bound_.data();
                       }
-                      factor(rhs.empty() ? nullptr : &substitution);
+                      const auto* s = rhs.empty() ? nullptr : &substitution;
+                      // The common bands of interpolation (lower = upper = n - 1, n = 3 and 5) unrolled.
+                      if (a_.lower_ == 2 && a_.upper_ == 2) {
+                        factor<2, 2>(s);
+                      } else if (a_.lower_ == 4 && a_.upper_ == 4) {
+                        factor<4, 4>(s);
+                      } else {
+                        factor<0, 0>(s);
+                      }
                     });
 }
 
-template <typename Substitution>
+template <int FixedLower, int FixedUpper, typename Substitution>
 void BandedLU::factor(const Substitution* substitution) {
   assert(!a_.cyclic_);
   const std::size_t n = a_.size_;
-  const auto kl = static_cast<std::size_t>(a_.lower_);
-  const auto ku = static_cast<std::size_t>(a_.upper_);
-  const std::size_t w = a_.width_;
+  // FixedLower/FixedUpper > 0: the band widths as compile-time constants (unrolled loops).
+  const auto kl = static_cast<std::size_t>(FixedLower > 0 ? FixedLower : a_.lower_);
+  const auto ku = static_cast<std::size_t>(FixedUpper > 0 ? FixedUpper : a_.upper_);
+  const std::size_t w = 2 * kl + ku + 1;
+  assert(kl == static_cast<std::size_t>(a_.lower_) && ku == static_cast<std::size_t>(a_.upper_));
   double* data = a_.data_.data();
   // Row equilibration by powers of two (exact, so it changes no digit of the result, only
   // which rows pivoting prefers and what counts as negligible): each row's largest entry

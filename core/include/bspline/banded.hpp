@@ -72,7 +72,7 @@ class BandedLU {
   double residual_scale(std::size_t first_row, std::size_t last_row) const;
 
  private:
-  template <typename Substitution>
+  template <int FixedLower, int FixedUpper, typename Substitution>
   void factor(const Substitution* substitution);
 
   BandedMatrix a_;
