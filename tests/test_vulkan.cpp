@@ -143,6 +143,21 @@ TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
             spline.evaluate(x, cpu, order, mode);
             if (evaluator64) {
               worst64 = std::max(worst64, relative_difference(evaluator64->evaluate_at(x, order, mode), cpu, values));
+              // The uniform grid the shader computes itself, past both ends, against the CPU's.
+              const std::size_t samples = 301;
+              const double a = t.front() - 1.5;
+              const double b = t.back() + 1.5;
+              std::vector<double> grid(samples);
+              const double step = (b - a) / static_cast<double>(samples - 1);
+              for (std::size_t i = 0; i < samples; ++i) grid[i] = static_cast<double>(i) * step + a;
+              grid.back() = b;
+              std::vector<double> cpu_grid(samples * d);
+              spline.evaluate(grid, cpu_grid, order, mode);
+              std::vector<double> gpu_grid;
+              evaluator64->evaluate_uniform(samples, a, b, order, mode, [&](std::size_t, std::span<const double> v) {
+                gpu_grid.insert(gpu_grid.end(), v.begin(), v.end());
+              });
+              worst64 = std::max(worst64, relative_difference(gpu_grid, cpu_grid, values));
             }
             if (order <= 2) {  // f32 for the orders renderers use: positions, tangents, curvature
               const std::vector<double> gpu32 = evaluator32.evaluate_at(x, order, mode);
