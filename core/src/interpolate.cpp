@@ -5,7 +5,6 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <string>
 
 #include "bspline/basis.hpp"
@@ -249,40 +248,14 @@ CollocationSystem assemble(const Points& points, int degree, const Boundary& bou
   return build_system(make_problem(points, degree, boundary));
 }
 
-namespace {
-
-// A miss above `refine` gets up to `max_refinements` steps of iterative refinement (while they
-// help); one still above `fail` is an error: the system is too ill-conditioned for these
-// points to be met. An a-priori bound must show `guaranteed` to skip computing the residual.
-constexpr int max_refinements = 3;
-constexpr double refine = 1e-14;
-constexpr double guaranteed = 1e-12;
-constexpr double fail = 1e-10;
-// Systems this small always get one refinement step: it is cheap there and buys the last ulp.
-constexpr std::size_t small_system = 10000;
-
-// The miss of the open solution x, certified without evaluating the spline at every point:
-// the solver's bound for the point rows, the n - 1 condition rows computed. Nothing when the
-// bound cannot show `guaranteed` (or the system is cyclic, or small).
-std::optional<double> certified_miss(const Problem& problem, const BandedSolver& solver, std::span<const double> knots,
-                                     std::span<const double> x) {
-  if (x.size() <= small_system) return std::nullopt;
-  const std::size_t first_point = problem.left.size();
-  const auto scale = solver.residual_scale(first_point, first_point + problem.intervals() + 1);
-  if (!scale) return std::nullopt;
-  double largest_p = std::numeric_limits<double>::min();
-  for (double v : problem.points.values) largest_p = std::max(largest_p, std::abs(v));
-  double largest_x = 0.0;
-  for (double v : x) largest_x = std::max(largest_x, std::isfinite(v) ? std::abs(v) : INFINITY);
-  const double bound = *scale * largest_x / largest_p;
-  const double condition_miss = residual(problem, knots, x, {}, false);
-  if (!(bound <= guaranteed && condition_miss <= refine)) return std::nullopt;
-  return std::max(bound, condition_miss);
-}
-
-}  // namespace
-
 Spline interpolate(const Points& points, int degree, const Boundary& boundary) {
+  // A miss above `refine` gets up to `max_refinements` steps of iterative refinement (while
+  // they help); one still above `fail` is an error: the system is too ill-conditioned for
+  // these points to be met.
+  constexpr int max_refinements = 3;
+  constexpr double refine = 1e-14;
+  constexpr double guaranteed = 1e-12;  // what an a-priori bound must show to skip the residual
+  constexpr double fail = 1e-10;
   const Problem problem = make_problem(points, degree, boundary);
   CollocationSystem system = build_system(problem);
   const std::size_t d = points.dimension;
@@ -296,13 +269,28 @@ Spline interpolate(const Points& points, int degree, const Boundary& boundary) {
     unknowns_to_coefficients(problem, unknowns, storage);
     return storage;
   };
-  const std::optional<double> certified =
-      problem.periodic ? std::nullopt : certified_miss(problem, solver, system.knots, x);
-  double miss = certified ? *certified : residual(problem, system.knots, coefficients_of(x, periodic_coefficients), {});
-  const bool always_refine_once = !certified && x.size() <= small_system;
+  // Fast path: when the a-priori bound shows every point is met to `guaranteed` relative to
+  // max |p|, only the n - 1 condition rows are checked explicitly.
+  double miss = std::numeric_limits<double>::quiet_NaN();
+  bool certified = false;
+  const std::size_t first_point = problem.left.size();
+  // Small systems always get one refinement step (it is cheap there and buys the last ulp).
+  const std::size_t small_system = 10000;
+  if (const auto scale = solver.residual_scale(first_point, first_point + problem.intervals() + 1);
+      scale && x.size() > small_system) {
+    double largest_p = std::numeric_limits<double>::min();
+    for (double v : points.values) largest_p = std::max(largest_p, std::abs(v));
+    double largest_x = 0.0;
+    for (double v : x) largest_x = std::max(largest_x, std::isfinite(v) ? std::abs(v) : INFINITY);  // NaN fails too
+    const double bound = *scale * largest_x / largest_p;
+    const double condition_miss = residual(problem, system.knots, x, {}, false);
+    certified = bound <= guaranteed && condition_miss <= refine;
+    if (certified) miss = std::max(bound, condition_miss);
+  }
+  if (std::isnan(miss)) miss = residual(problem, system.knots, coefficients_of(x, periodic_coefficients), {});
   detail::Vector<double> correction;
-  for (int step = 0; !certified && step < max_refinements && (!(miss <= refine) || (step == 0 && always_refine_once));
-       ++step) {
+  for (int step = 0;
+       !certified && step < max_refinements && (!(miss <= refine) || (step == 0 && x.size() <= small_system)); ++step) {
     correction.resize(x.size());
     residual(problem, system.knots, coefficients_of(x, periodic_coefficients), correction);
     solver.solve(correction, d);
