@@ -97,7 +97,8 @@ void main() {
     } else {
       const uint lo = job.first_lo + local;
       const uint hi = job.first_hi + (lo < local ? 1u : 0u);  // carry
-      if (lo == job.total_lo - 1u && hi == job.total_hi - (job.total_lo == 0u ? 1u : 0u)) {
+      const bool several = job.total_hi > 0u || job.total_lo > 1u;
+      if (several && lo == job.total_lo - 1u && hi == job.total_hi - (job.total_lo == 0u ? 1u : 0u)) {
         x = job.range_b;
       } else {
         const REAL index = REAL(hi) * REAL(4294967296.0) + REAL(lo);

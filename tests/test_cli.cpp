@@ -246,6 +246,10 @@ TEST_F(Cli, GpuFloat64EqualsTheCpuDigitForDigit) {
   ASSERT_EQ(gpu.code, 0) << gpu.err;
   EXPECT_EQ(gpu.out, cpu.out);
   EXPECT_EQ(gpu.err, "");
+  for (const char* count : {"1", "2", "3"}) {  // K = 1 is A alone; the last of several is B exactly
+    const std::string job = std::string("sample seed.csv --count ") + count + " --range 2.5:7";
+    EXPECT_EQ(run(job + " --device gpu --precision f64").out, run(job + " --device cpu").out) << count;
+  }
   const Result f32 = run("sample seed.csv --count 11 --device gpu:0 --precision f32");
   ASSERT_EQ(f32.code, 0) << f32.err;
   EXPECT_EQ(lines_of(f32.out).size(), 12u);
