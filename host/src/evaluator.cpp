@@ -311,7 +311,7 @@ void Evaluator::run(const Job& job, std::span<const double> positions, const Sam
   const auto start = Clock::now();
   stats_.chunks = 0;
   if (job.total == 0) return;
-  pipeline(job.order);  // created before timing the first chunk's latency separately? no: part of it
+  pipeline(job.order);  // created (and timed) on first use: part of the first chunk's latency
   const VolkDeviceTable& vk = context_->table();
   std::size_t next_slot = 0;
   bool first_delivered = false;
