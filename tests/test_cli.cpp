@@ -285,3 +285,14 @@ TEST_F(Cli, DevicesListsLavapipe) {
   EXPECT_EQ(none.code, 1);
   EXPECT_NE(none.err.find("no Vulkan device"), std::string::npos) << none.err;
 }
+
+TEST_F(Cli, InterruptedRunLeavesNoFile) {
+  for (const char* signal : {"INT", "TERM"}) {
+    // A job of minutes, stopped half a second in: mid-write.
+    const std::string command = "cd '" + dir_.string() + "' && timeout --preserve-status -s " + signal + " 0.5 '" +
+                                BSPLINE_EXE "' sample seed.csv --count 1e9 --device cpu -o big.csv; echo $? > rc.txt";
+    ASSERT_EQ(std::system(command.c_str()), 0);
+    EXPECT_EQ(read("rc.txt"), std::string(signal) == "INT" ? "130\n" : "143\n") << signal;
+    expect_no_files_but({"seed.csv", "rc.txt"});
+  }
+}

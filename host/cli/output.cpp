@@ -1,5 +1,6 @@
 #include "output.hpp"
 
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -7,6 +8,7 @@
 #include <bit>
 #include <cctype>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <utility>
 
@@ -24,6 +26,40 @@ Error write_error(const std::string& path, int error_number) {
                (is_stdout(path) ? std::string("stdout") : path) + ": write failed: " + std::strerror(error_number));
 }
 
+// A run stopped by SIGINT, SIGTERM or SIGHUP removes the temporary file it was writing, then
+// dies of the signal as it would have. The handler can only reach a static buffer (one output
+// is written at a time); unlink is async-signal-safe.
+char pending_temporary[4096];
+volatile std::sig_atomic_t pending_armed = 0;
+
+extern "C" void remove_temporary_and_die(int signal_number) {
+  if (pending_armed != 0) ::unlink(pending_temporary);
+  std::signal(signal_number, SIG_DFL);
+  std::raise(signal_number);
+}
+
+void arm_interrupt_cleanup(const std::string& temporary) {
+  pending_armed = 0;
+  if (temporary.size() >= sizeof pending_temporary) return;  // such a path keeps the default
+  std::memcpy(pending_temporary, temporary.c_str(), temporary.size() + 1);
+  static const bool installed = [] {
+    for (int signal_number : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction previous {};
+      sigaction(signal_number, nullptr, &previous);
+      if (previous.sa_handler == SIG_IGN) continue;  // ignored by whoever started us: stays so
+      struct sigaction action {};
+      action.sa_handler = remove_temporary_and_die;
+      sigemptyset(&action.sa_mask);
+      sigaction(signal_number, &action, nullptr);
+    }
+    return true;
+  }();
+  (void)installed;
+  pending_armed = 1;
+}
+
+void disarm_interrupt_cleanup() { pending_armed = 0; }
+
 }  // namespace
 
 OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
@@ -40,6 +76,7 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   if (fd < 0) throw Error(ErrorKind::data, path_ + ": cannot create the output file: " + std::strerror(errno));
   ::fchmod(fd, 0644);
   temporary_ = pattern;
+  arm_interrupt_cleanup(temporary_);
   stream_ = ::fdopen(fd, "wb");
   if (stream_ == nullptr) {
     const int saved = errno;
@@ -60,6 +97,7 @@ OutputFile::~OutputFile() {
   if (!committed_) {
     std::fclose(stream_);
     ::unlink(temporary_.c_str());
+    disarm_interrupt_cleanup();
   }
 }
 
@@ -79,9 +117,12 @@ void OutputFile::commit() {
   stream_ = nullptr;
   if (closed != 0) {
     ::unlink(temporary_.c_str());
+    disarm_interrupt_cleanup();
     throw write_error(path_, saved);
   }
-  if (std::rename(temporary_.c_str(), path_.c_str()) != 0) {
+  const int renamed = std::rename(temporary_.c_str(), path_.c_str());
+  disarm_interrupt_cleanup();
+  if (renamed != 0) {
     const int rename_errno = errno;
     ::unlink(temporary_.c_str());
     throw Error(ErrorKind::data, path_ + ": cannot create the output file: " + std::strerror(rename_errno));
