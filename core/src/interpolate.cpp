@@ -214,8 +214,10 @@ double residual(const Problem& problem, std::span<const double> knots, std::span
                 std::span<double> residual, bool include_points = true) {
   const int n = problem.degree;
   const std::size_t d = problem.points.dimension;
-  double largest_p = std::numeric_limits<double>::min();
-  for (double v : problem.points.values) largest_p = std::max(largest_p, std::abs(v));
+  double largest_p = std::numeric_limits<double>::min();  // the scale of the point rows, if visited
+  if (include_points) {
+    for (double v : problem.points.values) largest_p = std::max(largest_p, std::abs(v));
+  }
   double worst = 0.0;
   std::array<double, max_degree + 1> N;
   for_each_row(
