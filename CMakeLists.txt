@@ -4,6 +4,8 @@ project(bspline VERSION 0.1.0 DESCRIPTION "Interpolating B-splines: CPU solve, V
 option(BSPLINE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BSPLINE_BUILD_BENCH "Build the benchmark programs" ON)
 option(BSPLINE_BUILD_CLI "Build the bspline command-line tool" ON)
+option(BSPLINE_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(BSPLINE_FUZZ "Build the fuzz targets with libFuzzer (clang; implies the sanitizers)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -13,6 +15,18 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
 include(GNUInstallDirs)
+
+if(BSPLINE_SANITIZE OR BSPLINE_FUZZ)
+  # Every object, so that a report points into the project's code wherever it starts.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(BSPLINE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BSPLINE_FUZZ needs clang (CXX=clang++ CC=clang) for libFuzzer")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for the fuzzer; main() from the targets
+endif()
 
 # One place for the warning flags every target of the project builds with.
 add_library(bspline_warnings INTERFACE)
@@ -27,6 +41,10 @@ endif()
 if(BSPLINE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if((BSPLINE_BUILD_TESTS OR BSPLINE_FUZZ) AND BSPLINE_BUILD_CLI)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 if(BSPLINE_BUILD_BENCH)
   add_subdirectory(bench)

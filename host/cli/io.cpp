@@ -83,12 +83,12 @@ std::vector<std::string_view> split_fields(std::string_view line, const std::str
 
 // Calls visit(line_number, content) for every line with data (comments and blanks removed).
 template <typename Visit>
-void for_each_data_line(const std::string& text, Visit&& visit) {
+void for_each_data_line(std::string_view text, Visit&& visit) {
   std::size_t line_number = 0;
   std::size_t begin = 0;
   while (begin < text.size()) {
     std::size_t end = text.find('\n', begin);
-    if (end == std::string::npos) end = text.size();
+    if (end == std::string_view::npos) end = text.size();
     ++line_number;
     std::string_view line(text.data() + begin, end - begin);
     const std::size_t hash = line.find('#');
@@ -109,8 +109,7 @@ std::string quote(std::string_view field) {
   return "'" + text + "'";
 }
 
-PointTable read_text_points(const std::string& path) {
-  const std::string text = read_file(path);
+PointTable parse_text_points(const std::string& path, std::string_view text) {
   PointTable table;
   table.path = path;
   std::size_t width = 0;
@@ -152,8 +151,7 @@ PointTable read_text_points(const std::string& path) {
   return table;
 }
 
-PointTable read_npy_points(const std::string& path) {
-  const std::string bytes = read_file(path);
+PointTable parse_npy_points(const std::string& path, std::string_view bytes) {
   const NpyView array = read_npy(path, bytes);
   if (array.shape.size() != 2 || array.shape[1] < 2) {
     throw data_error(path + ": shape " + describe_shape(array.shape) +
@@ -189,12 +187,15 @@ std::string PointTable::where(std::size_t row) const {
   return path + ": row " + std::to_string(row);
 }
 
-PointTable read_points(const std::string& path) {
-  return has_extension(path, ".npy") ? read_npy_points(path) : read_text_points(path);
+PointTable parse_points(const std::string& path, std::string_view bytes) {
+  return has_extension(path, ".npy") ? parse_npy_points(path, bytes) : parse_text_points(path, bytes);
 }
 
-std::vector<double> read_sample_positions(const std::string& path) {
-  const std::string text = read_file(path);
+PointTable read_points(const std::string& path) { return parse_points(path, read_file(path)); }
+
+std::vector<double> read_sample_positions(const std::string& path) { return parse_sample_positions(path, read_file(path)); }
+
+std::vector<double> parse_sample_positions(const std::string& path, std::string_view text) {
   std::vector<double> positions;
   for_each_data_line(text, [&](std::size_t line_number, std::string_view line) {
     double t = 0.0;

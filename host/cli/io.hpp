@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bspline/detail/memory.hpp"
@@ -29,9 +30,13 @@ struct PointTable {
 // text (rows "t,v1,...,vd" split by commas or whitespace, '#' comments, an optional header
 // row, every row as wide). Throws Error(data) naming the file, line and value.
 PointTable read_points(const std::string& path);
+// The same for a file's content already in memory (`path` names it in messages and chooses
+// the format by its extension).
+PointTable parse_points(const std::string& path, std::string_view bytes);
 
 // Reads one finite t per line ('#' comments and blank lines allowed).
 std::vector<double> read_sample_positions(const std::string& path);
+std::vector<double> parse_sample_positions(const std::string& path, std::string_view text);
 
 // Re-throws a core Error about row `index` of the table with the row's location in front.
 [[noreturn]] void rethrow_located(const Error& error, const PointTable& table);
