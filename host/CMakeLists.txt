@@ -23,27 +23,44 @@ foreach(shader evaluate write_only)
 endforeach()
 
 # volk, compiled here: the only way this project reaches Vulkan (libvulkan is never linked;
-# volk opens the loader at run time).
-add_library(bspline_volk STATIC ${VOLK_SOURCE_DIR}/volk.c)
-set_target_properties(bspline_volk PROPERTIES LINKER_LANGUAGE C POSITION_INDEPENDENT_CODE ON)
-target_include_directories(bspline_volk PUBLIC $<BUILD_INTERFACE:${VOLK_SOURCE_DIR}> $<BUILD_INTERFACE:${VULKAN_INCLUDE_DIR}>)
-target_compile_definitions(bspline_volk PUBLIC VK_NO_PROTOTYPES)
-target_link_libraries(bspline_volk PRIVATE ${CMAKE_DL_LIBS})
+# volk opens the loader at run time). Its globals (vkCreateInstance, ... as function pointers)
+# are named like libvulkan's functions, so they must not be visible outside bspline::vulkan: a
+# host linking libvulkan, or its own volk, would bind its calls to them. volk is compiled
+# hidden, partially linked with the library's objects into one, and its symbols (vk*, volk*;
+# no C++ name starts so) made local there.
+add_library(bspline_volk OBJECT ${VOLK_SOURCE_DIR}/volk.c)
+set_target_properties(bspline_volk PROPERTIES C_VISIBILITY_PRESET hidden)
+target_include_directories(bspline_volk PRIVATE ${VOLK_SOURCE_DIR} ${VULKAN_INCLUDE_DIR})
+target_compile_definitions(bspline_volk PRIVATE VK_NO_PROTOTYPES)
 
-add_library(bspline_vulkan
+add_library(bspline_vulkan_objects OBJECT
   src/buffer.cpp
   src/context.cpp
   src/evaluator.cpp
+  src/kernel.cpp
   ${shader_headers})
-add_library(bspline::vulkan ALIAS bspline_vulkan)
-set_target_properties(bspline_vulkan PROPERTIES EXPORT_NAME vulkan OUTPUT_NAME bspline_vulkan)
-target_include_directories(bspline_vulkan
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${generated})
-target_link_libraries(bspline_vulkan PUBLIC bspline::core $<BUILD_INTERFACE:bspline_volk>
-  PRIVATE ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:bspline::warnings>)
+target_include_directories(bspline_vulkan_objects
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${generated} ${VOLK_SOURCE_DIR})
+target_compile_definitions(bspline_vulkan_objects PRIVATE VK_NO_PROTOTYPES)
+target_link_libraries(bspline_vulkan_objects PUBLIC bspline::core PRIVATE bspline::warnings)
 # Vulkan structs are written {sType} and zero the rest, on purpose.
-target_compile_options(bspline_vulkan PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-missing-field-initializers>)
+target_compile_options(bspline_vulkan_objects PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-missing-field-initializers>)
+
+set(combined ${CMAKE_CURRENT_BINARY_DIR}/bspline_vulkan_combined.o)
+add_custom_command(OUTPUT ${combined}
+  COMMAND ${CMAKE_LINKER} -r -o ${combined} $<TARGET_OBJECTS:bspline_vulkan_objects> $<TARGET_OBJECTS:bspline_volk>
+  COMMAND ${CMAKE_OBJCOPY} --wildcard --localize-symbol=vk* --localize-symbol=volk* ${combined}
+  DEPENDS bspline_vulkan_objects bspline_volk $<TARGET_OBJECTS:bspline_vulkan_objects> $<TARGET_OBJECTS:bspline_volk>
+  COMMAND_EXPAND_LISTS VERBATIM
+  COMMENT "bspline::vulkan with volk inside, volk's symbols local")
+set_source_files_properties(${combined} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
+add_library(bspline_vulkan STATIC ${combined})
+add_library(bspline::vulkan ALIAS bspline_vulkan)
+set_target_properties(bspline_vulkan PROPERTIES EXPORT_NAME vulkan OUTPUT_NAME bspline_vulkan LINKER_LANGUAGE CXX)
+target_include_directories(bspline_vulkan
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(bspline_vulkan PUBLIC bspline::core ${CMAKE_DL_LIBS})
 
 # The CLI's logic as a library, so tests can call the readers and writers directly.
 add_library(bspline_cli_lib STATIC

@@ -3,25 +3,69 @@
 // the reciprocals and the basis triangle are the loops of core/include/bspline/span.hpp and
 // basis.hpp, with the same names and the same order of operations, so the CPU is this
 // shader's oracle. `precise` keeps the compiler from fusing multiply-adds the CPU does not fuse.
+// One curve comes from the push constants; a batch (BATCH = 1) from the curve table, each
+// invocation finding its first sample's curve by bisection over the curves' sample_start.
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 
+// 0 for DEGREE or DIMENSION: each curve's own (batches that mix them), up to the MAX_ bounds.
 layout(constant_id = 0) const int DEGREE = 3;
 layout(constant_id = 1) const int DIMENSION = 1;
 layout(constant_id = 2) const int DERIVATIVE = 0;
 // Consecutive samples per invocation (the host sets 32): like the CPU loop, a run reuses its span's knots and
 // reciprocals, which on SIMD-on-CPU devices (lavapipe) saves most of the gathers.
 layout(constant_id = 4) const int RUN = 1;
+layout(constant_id = 5) const int MAX_DEGREE = 3;
+layout(constant_id = 6) const int MAX_DIMENSION = 1;
+layout(constant_id = 7) const int BATCH = 0;
+layout(constant_id = 8) const int TANGENTS = 0;  // 1: also f' (DERIVATIVE = 0), at tangent_base
 
-const int RECIPROCALS = DEGREE * (DEGREE + 1) / 2;
+const int RECIPROCALS = MAX_DEGREE * (MAX_DEGREE + 1) / 2;
 
-// find_span(): galloping from the hint, then bisection; t_m and beyond -> the last real span.
-uint find_span(REAL t, uint hint) {
-  const uint first = uint(DEGREE);
-  const uint last = uint(knots.length()) - first - 2u;
+struct Curve {
+  REAL range_a, range_b, step, domain_a, domain_b;
+  int degree, dimension;
+  uint intervals, knot_base, coefficient_base, periodic, extrapolation, output_base, stride, tangent_base,
+      sample_start, total_lo, total_hi;
+};
+
+Curve load_curve(uint index) {
+  Curve c;
+  if (BATCH == 0) {
+    c = Curve(job.range_a, job.range_b, job.step, job.domain_a, job.domain_b, int(job.degree), int(job.dimension),
+              job.intervals, job.knot_base, job.coefficient_base, job.periodic, job.extrapolation, job.output_base,
+              job.stride, job.tangent_base, job.sample_start, job.total_lo, job.total_hi);
+  } else {
+    const uint i = index * CURVE_INTS;
+    const uint r = index * CURVE_REALS;
+    c = Curve(curve_reals[r], curve_reals[r + 1u], curve_reals[r + 2u], curve_reals[r + 3u], curve_reals[r + 4u],
+              int(curve_ints[i]), int(curve_ints[i + 1u]), curve_ints[i + 2u], curve_ints[i + 3u],
+              curve_ints[i + 4u], curve_ints[i + 5u], curve_ints[i + 6u], curve_ints[i + 7u], curve_ints[i + 8u],
+              curve_ints[i + 9u], curve_ints[i + 10u], curve_ints[i + 11u], curve_ints[i + 12u]);
+  }
+  return c;
+}
+
+// The batch curve holding dispatch sample g: the last one whose sample_start <= g.
+uint curve_of(uint g) {
+  uint lo = 0u, hi = job.curves;
+  while (hi - lo > 1u) {
+    const uint mid = lo + (hi - lo) / 2u;
+    if (curve_ints[mid * CURVE_INTS + 10u] <= g) {
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+  return lo;
+}
+
+// find_span(): galloping from the hint, then bisection, over the curve's knots (base: its
+// first); t_m and beyond -> the last real span.
+uint find_span(REAL t, uint hint, uint base, uint first, uint last) {
   uint lo = clamp(hint, first, last);
   uint hi;
-  if (t < knots[lo]) {
+  if (t < knots[base + lo]) {
     hi = lo;
     uint step = 1u;
     for (;;) {
@@ -30,7 +74,7 @@ uint find_span(REAL t, uint hint) {
         break;
       }
       const uint probe = hi - step;
-      if (knots[probe] <= t) {
+      if (knots[base + probe] <= t) {
         lo = probe;
         break;
       }
@@ -45,7 +89,7 @@ uint find_span(REAL t, uint hint) {
         break;
       }
       const uint probe = lo + step;
-      if (t < knots[probe]) {
+      if (t < knots[base + probe]) {
         hi = probe;
         break;
       }
@@ -55,7 +99,7 @@ uint find_span(REAL t, uint hint) {
   }
   while (hi - lo > 1u) {
     const uint mid = lo + (hi - lo) / 2u;
-    if (knots[mid] <= t) {
+    if (knots[base + mid] <= t) {
       lo = mid;
     } else {
       hi = mid;
@@ -74,96 +118,125 @@ REAL not_a_number() {
 
 void main() {
   const uint first_sample = gl_GlobalInvocationID.x * uint(RUN);
-  const REAL a = job.domain_a;
-  const REAL b = job.domain_b;
-  const REAL period = b - a;
-  const uint first_span = uint(DEGREE);
-  const REAL spans_per_unit = REAL(job.intervals) / period;
-  const uint last_span = uint(knots.length()) - first_span - 2u;
-  uint hint = first_span;
+  if (first_sample >= job.count) return;
+  uint curve_index = BATCH != 0 ? curve_of(first_sample) : 0u;
+  Curve curve = load_curve(curve_index);
+  uint hint = uint(DEGREE > 0 ? DEGREE : curve.degree);
   uint cached_span = 0xffffffffu;  // the span whose knots, coefficients and reciprocals are cached
   REAL inverse[RECIPROCALS > 0 ? RECIPROCALS : 1];
-  REAL lambda[2 * DEGREE];
-  REAL c[(DEGREE + 1) * DIMENSION];
+  REAL lambda[2 * MAX_DEGREE];
+  REAL c[(MAX_DEGREE + 1) * MAX_DIMENSION];
   for (int s = 0; s < RUN; ++s) {
-    const uint local = first_sample + uint(s);
-    if (local >= job.count) return;
-    const uint out_base = local * uint(DIMENSION);
+    const uint g = first_sample + uint(s);
+    if (g >= job.count) return;
+    if (BATCH != 0) {
+      while (curve_index + 1u < job.curves && g >= curve_ints[(curve_index + 1u) * CURVE_INTS + 10u]) {
+        curve = load_curve(++curve_index);
+        hint = uint(DEGREE > 0 ? DEGREE : curve.degree);
+        cached_span = 0xffffffffu;
+      }
+    }
+    // Fixed by specialization where the pipeline has one degree and dimension: constant loops.
+    const int n = DEGREE > 0 ? DEGREE : curve.degree;
+    const int d = DIMENSION > 0 ? DIMENSION : curve.dimension;
+    const REAL a = curve.domain_a;
+    const REAL b = curve.domain_b;
+    const uint first_span = uint(n);
+    const uint last_span = first_span + curve.intervals - 1u;
+    const uint local = g - curve.sample_start;
+    const uint out_base = curve.output_base + local * curve.stride;
+    const uint tangent_out = curve.tangent_base + local * curve.stride;
 
     // The sample position, as the CPU computes it (numpy.linspace's rule for the grid).
     precise REAL x;
     if (job.explicit_positions != 0u) {
-      x = positions[local];
+      x = positions[g];
     } else {
       const uint lo = job.first_lo + local;
       const uint hi = job.first_hi + (lo < local ? 1u : 0u);  // carry
-      const bool several = job.total_hi > 0u || job.total_lo > 1u;
-      if (several && lo == job.total_lo - 1u && hi == job.total_hi - (job.total_lo == 0u ? 1u : 0u)) {
-        x = job.range_b;
+      const bool several = curve.total_hi > 0u || curve.total_lo > 1u;
+      if (several && lo == curve.total_lo - 1u && hi == curve.total_hi - (curve.total_lo == 0u ? 1u : 0u)) {
+        x = curve.range_b;
       } else {
         const REAL index = REAL(hi) * REAL(4294967296.0) + REAL(lo);
-        x = index * job.step + job.range_a;
+        x = index * curve.step + curve.range_a;
       }
     }
 
     if (!(x >= a && x <= b)) {  // outside, or NaN
-      if (job.extrapolation == NAN_OUTSIDE) {
-        for (int k = 0; k < DIMENSION; ++k) values[out_base + uint(k)] = not_a_number();
+      if (curve.extrapolation == NAN_OUTSIDE) {
+        for (int k = 0; k < d; ++k) {
+          values[out_base + uint(k)] = not_a_number();
+          if (TANGENTS != 0) values[tangent_out + uint(k)] = not_a_number();
+        }
         continue;
       }
-      if (job.extrapolation == CLAMP) {
+      if (curve.extrapolation == CLAMP) {
         x = x < a ? a : (x > b ? b : x);
-      } else if (job.extrapolation == PERIODIC) {
+      } else if (curve.extrapolation == PERIODIC) {
+        const REAL period = b - a;
         precise REAL r = x - a;
         r = r - period * trunc(r / period);  // fmod
         x = a + r;
         if (x < a) x += period;
       }
     }
-    if (DERIVATIVE > DEGREE) {  // above the degree: zero (outside, after the extrapolation rule)
-      for (int k = 0; k < DIMENSION; ++k) values[out_base + uint(k)] = REAL(0);
+    if (DERIVATIVE > n) {  // above the degree: zero (outside, after the extrapolation rule)
+      for (int k = 0; k < d; ++k) values[out_base + uint(k)] = REAL(0);
       continue;
     }
-    if (x == b && job.periodic != 0u) x = a;  // exact periodicity at the seam
+    if (x == b && curve.periodic != 0u) x = a;  // exact periodicity at the seam
 
     // The span: the previous sample's, or the next one, read from the cached knots (lambda[n-1]
     // is l_j); else a search from where t would lie if the knots were uniform.
     uint j;
-    if (cached_span == hint && x >= lambda[DEGREE - 1] && (x < lambda[DEGREE] || hint == last_span)) {
+    if (cached_span == hint && x >= lambda[n - 1] && (x < lambda[n] || hint == last_span)) {
       j = hint;
-    } else if (cached_span == hint && hint < last_span && x >= lambda[DEGREE] && x < lambda[DEGREE + 1]) {
+    } else if (cached_span == hint && hint < last_span && x >= lambda[n] && x < lambda[n + 1]) {
       j = hint + 1u;
     } else {
-      const REAL guess = (x - a) * spans_per_unit;
-      j = find_span(x, guess > REAL(0) ? first_span + uint(min(guess, REAL(job.intervals - 1u))) : first_span);
+      const REAL guess = (x - a) * (REAL(curve.intervals) / (b - a));
+      j = find_span(x, guess > REAL(0) ? first_span + uint(min(guess, REAL(curve.intervals - 1u))) : first_span,
+                    curve.knot_base, first_span, last_span);
     }
     hint = j;
 
     // A new span: its knots lambda[k] = l_{j-n+1+k}, k = 0..2n-1, its coefficients, and
     // span_reciprocals(): inverse[p(p-1)/2 + r] = 1 / (l_{j+r+1} - l_{j+r+1-p}).
     if (j != cached_span) {
-      for (int k = 0; k < 2 * DEGREE; ++k) lambda[k] = knots[j - first_span + 1u + uint(k)];
-      const uint c_base = (j - first_span) * uint(DIMENSION);
-      for (int k = 0; k < (DEGREE + 1) * DIMENSION; ++k) c[k] = coefficients[c_base + uint(k)];
+      for (int k = 0; k < 2 * n; ++k) lambda[k] = knots[curve.knot_base + j - first_span + 1u + uint(k)];
+      const uint c_base = curve.coefficient_base + (j - first_span) * uint(d);
+      for (int k = 0; k < (n + 1) * d; ++k) c[k] = coefficients[c_base + uint(k)];
       int i = 0;
-      for (int p = 1; p <= DEGREE; ++p) {
-        for (int r = 0; r < p; ++r) inverse[i++] = REAL(1) / (lambda[DEGREE + r] - lambda[DEGREE + r - p]);
+      for (int p = 1; p <= n; ++p) {
+        for (int r = 0; r < p; ++r) inverse[i++] = REAL(1) / (lambda[n + r] - lambda[n + r - p]);
       }
       cached_span = j;
     }
 
-    // basis_functions(): the triangle, value levels then derivative levels.
-    precise REAL N[DEGREE + 1];
+    // basis_functions(): the triangle, value levels then derivative levels. With TANGENTS the
+    // last level is run both ways: N the values, T the first derivatives.
+    precise REAL N[MAX_DEGREE + 1];
+    precise REAL T[MAX_DEGREE + 1];
     N[0] = REAL(1);
-    const int value_levels = DEGREE - DERIVATIVE;
+    const int value_levels = n - DERIVATIVE;
     int level = 0;
-    for (int p = 1; p <= DEGREE; level += p, ++p) {
+    for (int p = 1; p <= n; level += p, ++p) {
+      if (TANGENTS != 0 && p == n) {
+        precise REAL saved = REAL(0);
+        for (int r = 0; r < p; ++r) {
+          precise REAL temp = REAL(p) * N[r] * inverse[level + r];
+          T[r] = saved - temp;
+          saved = temp;
+        }
+        T[p] = saved;
+      }
       precise REAL saved = REAL(0);
       if (p <= value_levels) {
         for (int r = 0; r < p; ++r) {
           precise REAL temp = N[r] * inverse[level + r];
-          N[r] = saved + (lambda[DEGREE + r] - x) * temp;
-          saved = (x - lambda[DEGREE + r - p]) * temp;
+          N[r] = saved + (lambda[n + r] - x) * temp;
+          saved = (x - lambda[n + r - p]) * temp;
         }
       } else {
         for (int r = 0; r < p; ++r) {
@@ -175,10 +248,15 @@ void main() {
       N[p] = saved;
     }
 
-    for (int k = 0; k < DIMENSION; ++k) {
+    for (int k = 0; k < d; ++k) {
       precise REAL sum = REAL(0);
-      for (int r = 0; r <= DEGREE; ++r) sum += c[r * DIMENSION + k] * N[r];
+      for (int r = 0; r <= n; ++r) sum += c[r * d + k] * N[r];
       values[out_base + uint(k)] = sum;
+      if (TANGENTS != 0) {
+        precise REAL tangent = REAL(0);
+        for (int r = 0; r <= n; ++r) tangent += c[r * d + k] * T[r];
+        values[tangent_out + uint(k)] = tangent;
+      }
     }
   }
 }

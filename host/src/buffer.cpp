@@ -1,5 +1,7 @@
 #include "bspline/vulkan/buffer.hpp"
 
+#include <volk.h>
+
 #include <utility>
 
 namespace bspline::vulkan {

@@ -1,6 +1,7 @@
 #include "bspline/vulkan/context.hpp"
 
 #include <dlfcn.h>
+#include <volk.h>
 
 #include <algorithm>
 #include <cctype>
@@ -109,6 +110,7 @@ DeviceInfo describe(VkPhysicalDevice device, std::uint32_t index) {
   info.api_version = properties.apiVersion;
   info.float64 = features.shaderFloat64 == VK_TRUE;
   info.max_storage_buffer_range = properties.limits.maxStorageBufferRange;
+  info.min_storage_buffer_offset_alignment = properties.limits.minStorageBufferOffsetAlignment;
   info.max_workgroup_count_x = properties.limits.maxComputeWorkGroupCount[0];
   info.max_workgroup_size_x = properties.limits.maxComputeWorkGroupSize[0];
   info.max_workgroup_invocations = properties.limits.maxComputeWorkGroupInvocations;
@@ -283,12 +285,45 @@ Context::Context(const ContextOptions& options) {
     device_info.pQueueCreateInfos = &queue_info;
     device_info.pEnabledFeatures = &features;
     check(vkCreateDevice(physical_device_, &device_info, nullptr, &device_), "vkCreateDevice");
-    volkLoadDeviceTable(&table_, device_);
-    table_.vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
+    table_ = std::make_unique<VolkDeviceTable>();
+    volkLoadDeviceTable(table_.get(), device_);
+    table_->vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
   } catch (...) {
     release();
     throw;
   }
+}
+
+Context::Context(const AdoptedDevice& adopted) : adopted_(true) {
+  if (adopted.get_instance_proc_addr == nullptr) {
+    throw VulkanError(Failure::unsupported, "adopting a device needs the renderer's vkGetInstanceProcAddr");
+  }
+  if (adopted.instance == VK_NULL_HANDLE || adopted.physical_device == VK_NULL_HANDLE ||
+      adopted.device == VK_NULL_HANDLE || adopted.queue == VK_NULL_HANDLE) {
+    throw VulkanError(Failure::unsupported, "adopting a device needs its instance, physical device, device and queue");
+  }
+  // volk's instance-level pointers now lead to the renderer's loader; this context calls
+  // them only here, and device functions through its own table.
+  volkInitializeCustom(adopted.get_instance_proc_addr);
+  volkLoadInstanceOnly(adopted.instance);
+  instance_ = adopted.instance;
+  physical_device_ = adopted.physical_device;
+  device_ = adopted.device;
+  queue_ = adopted.queue;
+  queue_family_ = adopted.queue_family;
+  info_ = describe(physical_device_, 0);
+  info_.float64 = info_.float64 && adopted.float64;
+  vkGetPhysicalDeviceMemoryProperties(physical_device_, &memory_);
+  std::uint32_t family_count = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &family_count, nullptr);
+  std::vector<VkQueueFamilyProperties> families(family_count);
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &family_count, families.data());
+  if (queue_family_ >= family_count || (families[queue_family_].queueFlags & VK_QUEUE_COMPUTE_BIT) == 0) {
+    throw VulkanError(Failure::unsupported, "the adopted queue family " + std::to_string(queue_family_) +
+                                                " of '" + info_.name + "' has no compute");
+  }
+  table_ = std::make_unique<VolkDeviceTable>();
+  volkLoadDeviceTable(table_.get(), device_);
 }
 
 Context::Context(Context&& other) noexcept
@@ -301,16 +336,22 @@ Context::Context(Context&& other) noexcept
       device_(std::exchange(other.device_, VK_NULL_HANDLE)),
       queue_(other.queue_),
       queue_family_(other.queue_family_),
-      table_(other.table_),
+      table_(std::move(other.table_)),
+      adopted_(other.adopted_),
       memory_(other.memory_),
       info_(std::move(other.info_)) {}
 
 Context::~Context() { release(); }
 
 void Context::release() noexcept {
+  if (adopted_) {  // the renderer's: nothing to destroy
+    device_ = VK_NULL_HANDLE;
+    instance_ = VK_NULL_HANDLE;
+    return;
+  }
   if (device_ != VK_NULL_HANDLE) {
-    table_.vkDeviceWaitIdle(device_);
-    table_.vkDestroyDevice(device_, nullptr);
+    table_->vkDeviceWaitIdle(device_);
+    table_->vkDestroyDevice(device_, nullptr);
     device_ = VK_NULL_HANDLE;
   }
   if (messenger_ != VK_NULL_HANDLE) {

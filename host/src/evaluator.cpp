@@ -2,37 +2,24 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 #include <string>
 #include <utility>
 
 #include "bspline/error.hpp"
-#include "evaluate_f32.h"
-#include "evaluate_f64.h"
-#include "write_only_f32.h"
-#include "write_only_f64.h"
+#include "kernel.hpp"
 
 namespace bspline::vulkan {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// Mirrors the push-constant block of shaders/common.glsl.
-template <typename Real>
-struct PushConstants {
-  Real range_a, range_b, step, domain_a, domain_b;
-  std::uint32_t count, first_lo, first_hi, total_lo, total_hi, explicit_positions, extrapolation, intervals, periodic;
-};
-
 constexpr VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
 
-template <typename Real>
-void copy_as(std::span<const double> from, void* to) {
-  Real* out = static_cast<Real*>(to);
-  for (std::size_t i = 0; i < from.size(); ++i) out[i] = static_cast<Real>(from[i]);
-}
-
 }  // namespace
+
+std::size_t stride_elements(Layout layout, std::size_t dimension) {
+  if (layout == Layout::packed || dimension > 4) return dimension;
+  return dimension == 3 ? 4 : dimension;
+}
 
 struct Evaluator::Job {
   double range_a = 0, range_b = 0, step = 0;
@@ -73,55 +60,9 @@ Evaluator::Evaluator(const Context& context, const Spline& spline, Precision pre
   const VolkDeviceTable& vk = context.table();
   const VkDevice device = context.device();
   try {
-    // Knots and coefficients, converted to the shader's precision.
-    auto upload = [&](std::span<const double> data) {
-      Buffer buffer(context, std::max<VkDeviceSize>(data.size() * real_size_, 16), storage, true);
-      if (precision == Precision::f64) {
-        copy_as<double>(data, buffer.mapped());
-      } else {
-        copy_as<float>(data, buffer.mapped());
-      }
-      return buffer;
-    };
-    knots_ = upload(spline.knots());
-    coefficients_ = upload(spline.coefficients());
-
-    const bool f64 = precision == Precision::f64;
-    const bool write_only = options.kernel == Kernel::write_only;
-    const std::uint32_t* code =
-        write_only ? (f64 ? write_only_f64 : write_only_f32) : (f64 ? evaluate_f64 : evaluate_f32);
-    const std::size_t code_size = write_only ? (f64 ? sizeof write_only_f64 : sizeof write_only_f32)
-                                             : (f64 ? sizeof evaluate_f64 : sizeof evaluate_f32);
-    VkShaderModuleCreateInfo module_info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    module_info.codeSize = code_size;
-    module_info.pCode = code;
-    check(vk.vkCreateShaderModule(device, &module_info, nullptr, &module_), "vkCreateShaderModule");
-
-    VkDescriptorSetLayoutBinding bindings[4];
-    for (std::uint32_t b = 0; b < 4; ++b) {
-      bindings[b] = {b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
-    }
-    VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    set_info.bindingCount = 4;
-    set_info.pBindings = bindings;
-    check(vk.vkCreateDescriptorSetLayout(device, &set_info, nullptr, &set_layout_), "vkCreateDescriptorSetLayout");
-    VkPushConstantRange range{
-        VK_SHADER_STAGE_COMPUTE_BIT, 0,
-        static_cast<std::uint32_t>(f64 ? sizeof(PushConstants<double>) : sizeof(PushConstants<float>))};
-    VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    layout_info.setLayoutCount = 1;
-    layout_info.pSetLayouts = &set_layout_;
-    layout_info.pushConstantRangeCount = 1;
-    layout_info.pPushConstantRanges = &range;
-    check(vk.vkCreatePipelineLayout(device, &layout_info, nullptr, &pipeline_layout_), "vkCreatePipelineLayout");
-
-    constexpr std::uint32_t slot_count = 2;  // one computing while the other is copied out
-    VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4 * slot_count};
-    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pool_info.maxSets = slot_count;
-    pool_info.poolSizeCount = 1;
-    pool_info.pPoolSizes = &pool_size;
-    check(vk.vkCreateDescriptorPool(device, &pool_info, nullptr, &descriptor_pool_), "vkCreateDescriptorPool");
+    knots_ = detail::upload(context, precision, spline.knots());
+    coefficients_ = detail::upload(context, precision, spline.coefficients());
+    kernel_ = std::make_unique<detail::Kernel>(context, precision, options.kernel);
     VkCommandPoolCreateInfo command_pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     command_pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     command_pool_info.queueFamilyIndex = context.queue_family();
@@ -148,16 +89,13 @@ Evaluator::Evaluator(const Context& context, const Spline& spline, Precision pre
       direct = direct || (flags & want) == want;
     }
     direct = direct && !options.force_staging;
+    constexpr std::uint32_t slot_count = 2;  // one computing while the other is copied out
     for (std::uint32_t s = 0; s < slot_count; ++s) {
       auto slot = std::make_unique<Slot>();
       const VkDeviceSize bytes = chunk_samples_ * per_sample;
       slot->values = Buffer(context, bytes, storage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, direct);
       if (!direct) slot->staging = Buffer(context, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
-      VkDescriptorSetAllocateInfo set_allocate{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-      set_allocate.descriptorPool = descriptor_pool_;
-      set_allocate.descriptorSetCount = 1;
-      set_allocate.pSetLayouts = &set_layout_;
-      check(vk.vkAllocateDescriptorSets(device, &set_allocate, &slot->set), "vkAllocateDescriptorSets");
+      slot->set = kernel_->allocate_set();
       VkCommandBufferAllocateInfo command_allocate{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
       command_allocate.commandPool = command_pool_;
       command_allocate.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
@@ -188,13 +126,11 @@ Evaluator::Evaluator(Evaluator&& other) noexcept
       chunk_samples_(other.chunk_samples_),
       knots_(std::move(other.knots_)),
       coefficients_(std::move(other.coefficients_)),
-      module_(std::exchange(other.module_, VK_NULL_HANDLE)),
-      set_layout_(std::exchange(other.set_layout_, VK_NULL_HANDLE)),
-      pipeline_layout_(std::exchange(other.pipeline_layout_, VK_NULL_HANDLE)),
-      descriptor_pool_(std::exchange(other.descriptor_pool_, VK_NULL_HANDLE)),
+      kernel_(std::move(other.kernel_)),
       command_pool_(std::exchange(other.command_pool_, VK_NULL_HANDLE)),
-      pipelines_(std::exchange(other.pipelines_, {})),
       slots_(std::exchange(other.slots_, {})),
+      target_sets_(std::exchange(other.target_sets_, {})),
+      spare_sets_(std::exchange(other.spare_sets_, {})),
       stats_(other.stats_) {}
 
 Evaluator::~Evaluator() { release(); }
@@ -208,45 +144,9 @@ void Evaluator::release() noexcept {
     vk.vkDestroyFence(device, slot->fence, nullptr);
   }
   slots_.clear();
-  for (const auto& [order, pipeline] : pipelines_) vk.vkDestroyPipeline(device, pipeline, nullptr);
-  pipelines_.clear();
   if (command_pool_ != VK_NULL_HANDLE) vk.vkDestroyCommandPool(device, command_pool_, nullptr);
-  if (descriptor_pool_ != VK_NULL_HANDLE) vk.vkDestroyDescriptorPool(device, descriptor_pool_, nullptr);
-  if (pipeline_layout_ != VK_NULL_HANDLE) vk.vkDestroyPipelineLayout(device, pipeline_layout_, nullptr);
-  if (set_layout_ != VK_NULL_HANDLE) vk.vkDestroyDescriptorSetLayout(device, set_layout_, nullptr);
-  if (module_ != VK_NULL_HANDLE) vk.vkDestroyShaderModule(device, module_, nullptr);
   command_pool_ = VK_NULL_HANDLE;
-  descriptor_pool_ = VK_NULL_HANDLE;
-  pipeline_layout_ = VK_NULL_HANDLE;
-  set_layout_ = VK_NULL_HANDLE;
-  module_ = VK_NULL_HANDLE;
-}
-
-VkPipeline Evaluator::pipeline(int order) {
-  const auto found = pipelines_.find(order);
-  if (found != pipelines_.end()) return found->second;
-  const auto start = Clock::now();
-  // Specialization constants 0..4: degree, dimension, derivative order, workgroup size, samples
-  // per invocation.
-  const std::int32_t constants[5] = {degree_, static_cast<std::int32_t>(dimension_), order,
-                                     static_cast<std::int32_t>(options_.workgroup_size),
-                                     static_cast<std::int32_t>(options_.samples_per_invocation)};
-  VkSpecializationMapEntry entries[5];
-  for (std::uint32_t i = 0; i < 5; ++i) entries[i] = {i, i * 4, 4};
-  VkSpecializationInfo specialization{5, entries, sizeof constants, constants};
-  VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-  info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  info.stage.module = module_;
-  info.stage.pName = "main";
-  info.stage.pSpecializationInfo = &specialization;
-  info.layout = pipeline_layout_;
-  VkPipeline pipeline = VK_NULL_HANDLE;
-  check(context_->table().vkCreateComputePipelines(context_->device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline),
-        "vkCreateComputePipelines");
-  pipelines_[order] = pipeline;
-  stats_.pipeline_seconds += std::chrono::duration<double>(Clock::now() - start).count();
-  return pipeline;
+  kernel_.reset();  // pipelines, descriptor sets and layouts
 }
 
 Evaluator::Job Evaluator::make_job(double a, double b, std::size_t total, bool explicit_positions, int order,
@@ -255,6 +155,10 @@ Evaluator::Job Evaluator::make_job(double a, double b, std::size_t total, bool e
   const Extrapolation how = mode.value_or(default_mode_);
   if (how == Extrapolation::periodic && !periodic_) {
     throw Error(ErrorKind::parameter, "periodic extrapolation needs a periodic spline (--bc periodic)");
+  }
+  if (how == Extrapolation::error && !explicit_positions && total > 0) {  // evaluate_at checks its t itself
+    const double ends[2] = {a, b};
+    require_inside(ends, domain_a_, domain_b_);
   }
   Job job;
   job.range_a = a;
@@ -267,19 +171,50 @@ Evaluator::Job Evaluator::make_job(double a, double b, std::size_t total, bool e
   return job;
 }
 
+detail::JobConstants Evaluator::job_constants(const Job& job) const {
+  detail::JobConstants constants;
+  constants.range_a = job.range_a;
+  constants.range_b = job.range_b;
+  constants.step = job.step;
+  constants.domain_a = domain_a_;
+  constants.domain_b = domain_b_;
+  constants.degree = static_cast<std::uint32_t>(degree_);
+  constants.dimension = static_cast<std::uint32_t>(dimension_);
+  constants.intervals = static_cast<std::uint32_t>(intervals_);
+  constants.periodic = periodic_ ? 1u : 0u;
+  constants.extrapolation = job.extrapolation;
+  const std::uint64_t total64 = job.total;
+  constants.total_lo = static_cast<std::uint32_t>(total64);
+  constants.total_hi = static_cast<std::uint32_t>(total64 >> 32);
+  return constants;
+}
+
+detail::Specialization Evaluator::specialization(int order, bool tangents) const {
+  const auto degree = static_cast<std::int32_t>(degree_);
+  const auto dimension = static_cast<std::int32_t>(dimension_);
+  return {degree,
+          dimension,
+          order,
+          static_cast<std::int32_t>(options_.workgroup_size),
+          static_cast<std::int32_t>(options_.samples_per_invocation),
+          degree,
+          dimension,
+          0,
+          tangents ? 1 : 0};
+}
+
 void Evaluator::evaluate_uniform(std::size_t count, double a, double b, int order, std::optional<Extrapolation> mode,
                                  const SampleSink& sink) {
-  const Job job = make_job(a, b, count, false, order, mode);
-  const double ends[2] = {a, b};
-  if (mode.value_or(default_mode_) == Extrapolation::error && count > 0) require_inside(ends, domain_a_, domain_b_);
-  run(job, {}, sink);
+  run(make_job(a, b, count, false, order, mode), {}, sink);
 }
 
 void Evaluator::evaluate_at(std::span<const double> t, int order, std::optional<Extrapolation> mode,
                             const SampleSink& sink) {
-  const Job job = make_job(0, 0, t.size(), true, order, mode);
-  if (mode.value_or(default_mode_) == Extrapolation::error) require_inside(t, domain_a_, domain_b_);
-  run(job, t, sink);
+  if (mode.value_or(default_mode_) == Extrapolation::error) {
+    require_inside(t, domain_a_, domain_b_);
+    mode = Extrapolation::extend;  // checked: none is outside
+  }
+  run(make_job(0, 0, t.size(), true, order, mode), t, sink);
 }
 
 std::vector<double> Evaluator::evaluate_at(std::span<const double> t, int order, std::optional<Extrapolation> mode) {
@@ -290,28 +225,112 @@ std::vector<double> Evaluator::evaluate_at(std::span<const double> t, int order,
   return out;
 }
 
-void Evaluator::evaluate_uniform_into(VkBuffer buffer, VkDeviceSize offset, std::size_t count, double a, double b,
-                                      int order, std::optional<Extrapolation> mode) {
+Placement Evaluator::placement(const RecordTarget& target, std::size_t count) const {
+  Placement where;
+  const std::size_t stride = stride_elements(target.layout, dimension_);
+  where.stride = stride * real_size_;
+  where.positions = target.offset;
+  const VkDeviceSize block = count == 0 ? 0 : ((count - 1) * stride + dimension_) * real_size_;
+  where.tangents = target.tangents ? target.offset + count * where.stride : 0;
+  where.end = target.tangents ? where.tangents + block : target.offset + block;
+  return where;
+}
+
+Placement Evaluator::record(VkCommandBuffer command, const RecordTarget& target, std::size_t count, double a, double b,
+                            int order, std::optional<Extrapolation> mode, const RecordBarriers& barriers) {
   if (count > chunk_samples_) {
     throw Error(ErrorKind::parameter, std::to_string(count) + " samples exceed one dispatch's " +
                                           std::to_string(chunk_samples_) + " (use evaluate_uniform to stream)");
   }
+  if (target.tangents && order != 0) {
+    throw Error(ErrorKind::parameter, "tangents come with the positions (derivative order 0), not order " +
+                                          std::to_string(order));
+  }
+  if (target.offset % real_size_ != 0) {
+    throw Error(ErrorKind::parameter, "buffer offset " + std::to_string(target.offset) + " is not a multiple of " +
+                                          std::to_string(real_size_) + " bytes");
+  }
   const Job job = make_job(a, b, count, false, order, mode);
-  const double ends[2] = {a, b};
-  if (mode.value_or(default_mode_) == Extrapolation::error && count > 0) require_inside(ends, domain_a_, domain_b_);
-  if (count == 0) return;
+  const Placement where = placement(target, count);
+  if (count == 0) return where;
+  // The descriptor starts at the offset rounded down to the device's alignment; the shader
+  // adds the rest as an element index.
+  const VkDeviceSize alignment = std::max<VkDeviceSize>(context_->info().min_storage_buffer_offset_alignment, 1);
+  const VkDeviceSize base = target.offset / alignment * alignment;
+  const VkDeviceSize range = where.end - base;
+  const auto key = std::make_tuple(target.buffer, base, range);
+  auto found = target_sets_.find(key);
+  if (found == target_sets_.end()) {
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    if (!spare_sets_.empty()) {
+      set = spare_sets_.back();
+      spare_sets_.pop_back();
+    } else {
+      set = kernel_->allocate_set();
+    }
+    kernel_->write_set(set, {VkDescriptorBufferInfo{knots_.handle(), 0, VK_WHOLE_SIZE},
+                             {coefficients_.handle(), 0, VK_WHOLE_SIZE},
+                             {knots_.handle(), 0, VK_WHOLE_SIZE},
+                             {target.buffer, base, range},
+                             {knots_.handle(), 0, VK_WHOLE_SIZE},
+                             {knots_.handle(), 0, VK_WHOLE_SIZE}});
+    found = target_sets_.emplace(key, set).first;
+  }
+  detail::JobConstants constants = job_constants(job);
+  constants.output_base = static_cast<std::uint32_t>((target.offset - base) / real_size_);
+  constants.stride = static_cast<std::uint32_t>(where.stride / real_size_);
+  constants.tangent_base = static_cast<std::uint32_t>((where.tangents - base) / real_size_);
+  constants.count = static_cast<std::uint32_t>(count);
+  detail::record_barrier(context_->table(), command, barriers.before, true);
+  kernel_->record_dispatch(command, specialization(job.order, target.tangents), found->second, constants);
+  detail::record_barrier(context_->table(), command, barriers.after, false);
+  stats_.pipeline_seconds = kernel_->pipeline_seconds();
+  return where;
+}
+
+void Evaluator::forget(VkBuffer buffer) {
+  for (auto it = target_sets_.begin(); it != target_sets_.end();) {
+    if (std::get<0>(it->first) == buffer) {
+      spare_sets_.push_back(it->second);
+      it = target_sets_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void Evaluator::evaluate_uniform_into(VkBuffer buffer, VkDeviceSize offset, std::size_t count, double a, double b,
+                                      int order, std::optional<Extrapolation> mode, Layout layout) {
   Slot& slot = *slots_.front();
-  const VkDescriptorBufferInfo destination{buffer, offset, count * dimension_ * real_size_};
-  record_and_submit(slot, job, 0, count, {}, &destination);
-  slot.busy = false;
-  check(context_->table().vkWaitForFences(context_->device(), 1, &slot.fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+  const VolkDeviceTable& vk = context_->table();
+  const VkDevice device = context_->device();
+  check(vk.vkResetCommandBuffer(slot.command, 0), "vkResetCommandBuffer");
+  VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  check(vk.vkBeginCommandBuffer(slot.command, &begin), "vkBeginCommandBuffer");
+  // Any earlier use of the buffer, on the device or the host, before; any later use after.
+  const Barrier anything{VK_PIPELINE_STAGE_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_HOST_BIT,
+                         VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT | VK_ACCESS_HOST_READ_BIT |
+                             VK_ACCESS_HOST_WRITE_BIT};
+  try {
+    record(slot.command, {buffer, offset, layout, false}, count, a, b, order, mode, {anything, anything});
+  } catch (...) {
+    vk.vkEndCommandBuffer(slot.command);
+    throw;
+  }
+  check(vk.vkEndCommandBuffer(slot.command), "vkEndCommandBuffer");
+  check(vk.vkResetFences(device, 1, &slot.fence), "vkResetFences");
+  VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &slot.command;
+  check(vk.vkQueueSubmit(context_->queue(), 1, &submit, slot.fence), "vkQueueSubmit");
+  check(vk.vkWaitForFences(device, 1, &slot.fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
 }
 
 void Evaluator::run(const Job& job, std::span<const double> positions, const SampleSink& sink) {
   const auto start = Clock::now();
   stats_.chunks = 0;
   if (job.total == 0) return;
-  pipeline(job.order);  // created (and timed) on first use: part of the first chunk's latency
   const VolkDeviceTable& vk = context_->table();
   std::size_t next_slot = 0;
   bool first_delivered = false;
@@ -328,7 +347,7 @@ void Evaluator::run(const Job& job, std::span<const double> positions, const Sam
       next_slot = (next_slot + 1) % slots_.size();
       if (slot.busy) deliver_timed(slot);  // the other slot's chunk computes meanwhile
       const std::size_t count = std::min(chunk_samples_, job.total - first);
-      record_and_submit(slot, job, first, count, positions, nullptr);
+      record_and_submit(slot, job, first, count, positions);
       ++stats_.chunks;
     }
     for (std::size_t k = 0; k < slots_.size(); ++k) {  // drain, oldest first
@@ -342,38 +361,26 @@ void Evaluator::run(const Job& job, std::span<const double> positions, const Sam
     }
     throw;
   }
+  stats_.pipeline_seconds = kernel_->pipeline_seconds();
 }
 
 void Evaluator::record_and_submit(Slot& slot, const Job& job, std::size_t first, std::size_t count,
-                                  std::span<const double> positions, const VkDescriptorBufferInfo* destination) {
+                                  std::span<const double> positions) {
   const VolkDeviceTable& vk = context_->table();
   const VkDevice device = context_->device();
   if (job.explicit_positions) {
     if (slot.positions.size() < chunk_samples_ * real_size_) {
       slot.positions = Buffer(*context_, chunk_samples_ * real_size_, storage, true);
     }
-    const std::span<const double> chunk = positions.subspan(first, count);
-    if (precision_ == Precision::f64) {
-      copy_as<double>(chunk, slot.positions.mapped());
-    } else {
-      copy_as<float>(chunk, slot.positions.mapped());
-    }
+    detail::copy_as(precision_, positions.subspan(first, count), slot.positions.mapped());
   }
-  const VkDescriptorBufferInfo buffers[4] = {
-      {knots_.handle(), 0, VK_WHOLE_SIZE},
-      {coefficients_.handle(), 0, VK_WHOLE_SIZE},
-      {job.explicit_positions ? slot.positions.handle() : knots_.handle(), 0, VK_WHOLE_SIZE},
-      destination != nullptr ? *destination : VkDescriptorBufferInfo{slot.values.handle(), 0, VK_WHOLE_SIZE}};
-  VkWriteDescriptorSet writes[4];
-  for (std::uint32_t b = 0; b < 4; ++b) {
-    writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    writes[b].dstSet = slot.set;
-    writes[b].dstBinding = b;
-    writes[b].descriptorCount = 1;
-    writes[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    writes[b].pBufferInfo = &buffers[b];
-  }
-  vk.vkUpdateDescriptorSets(device, 4, writes, 0, nullptr);
+  const VkBuffer knots = knots_.handle();
+  kernel_->write_set(slot.set, {VkDescriptorBufferInfo{knots, 0, VK_WHOLE_SIZE},
+                                {coefficients_.handle(), 0, VK_WHOLE_SIZE},
+                                {job.explicit_positions ? slot.positions.handle() : knots, 0, VK_WHOLE_SIZE},
+                                {slot.values.handle(), 0, VK_WHOLE_SIZE},
+                                {knots, 0, VK_WHOLE_SIZE},
+                                {knots, 0, VK_WHOLE_SIZE}});
 
   VkCommandBuffer command = slot.command;
   check(vk.vkResetCommandBuffer(command, 0), "vkResetCommandBuffer");
@@ -387,44 +394,17 @@ void Evaluator::record_and_submit(Slot& slot, const Job& job, std::size_t first,
   vk.vkCmdPipelineBarrier(command, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
                           VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &before, 0,
                           nullptr, 0, nullptr);
-  vk.vkCmdBindPipeline(command, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline(job.order));
-  vk.vkCmdBindDescriptorSets(command, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_, 0, 1, &slot.set, 0, nullptr);
-  auto push = [&](auto real) {
-    using Real = decltype(real);
-    const std::uint64_t first64 = first;
-    const std::uint64_t total64 = job.total;
-    const PushConstants<Real> constants{static_cast<Real>(job.range_a),
-                                        static_cast<Real>(job.range_b),
-                                        static_cast<Real>(job.step),
-                                        static_cast<Real>(domain_a_),
-                                        static_cast<Real>(domain_b_),
-                                        static_cast<std::uint32_t>(count),
-                                        static_cast<std::uint32_t>(first64),
-                                        static_cast<std::uint32_t>(first64 >> 32),
-                                        static_cast<std::uint32_t>(total64),
-                                        static_cast<std::uint32_t>(total64 >> 32),
-                                        job.explicit_positions ? 1u : 0u,
-                                        job.extrapolation,
-                                        static_cast<std::uint32_t>(intervals_),
-                                        periodic_ ? 1u : 0u};
-    vk.vkCmdPushConstants(command, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof constants, &constants);
-  };
-  if (precision_ == Precision::f64) {
-    push(double{});
-  } else {
-    push(float{});
-  }
-  const std::size_t per_group = static_cast<std::size_t>(options_.workgroup_size) * options_.samples_per_invocation;
-  const auto groups = static_cast<std::uint32_t>((count + per_group - 1) / per_group);
-  vk.vkCmdDispatch(command, groups, 1, 1);
+  detail::JobConstants constants = job_constants(job);
+  constants.stride = static_cast<std::uint32_t>(dimension_);
+  const std::uint64_t first64 = first;
+  constants.count = static_cast<std::uint32_t>(count);
+  constants.first_lo = static_cast<std::uint32_t>(first64);
+  constants.first_hi = static_cast<std::uint32_t>(first64 >> 32);
+  constants.explicit_positions = job.explicit_positions ? 1u : 0u;
+  kernel_->record_dispatch(command, specialization(job.order, false), slot.set, constants);
   VkMemoryBarrier after{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   after.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-  if (destination != nullptr) {  // the caller's buffer: available to any later use on the device or host
-    after.dstAccessMask = VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT | VK_ACCESS_HOST_READ_BIT;
-    vk.vkCmdPipelineBarrier(command, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                            VK_PIPELINE_STAGE_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &after, 0, nullptr,
-                            0, nullptr);
-  } else if (slot.staging.handle() != VK_NULL_HANDLE) {
+  if (slot.staging.handle() != VK_NULL_HANDLE) {
     after.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
     vk.vkCmdPipelineBarrier(command, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &after,
                             0, nullptr, 0, nullptr);

@@ -1,7 +1,7 @@
 // A VkBuffer with its own memory: host-visible (mapped, coherent) or device-local.
 #pragma once
 
-#include <volk.h>
+#include <vulkan/vulkan.h>
 
 #include <cstddef>
 

@@ -1,17 +1,24 @@
 // The Vulkan side's entry: an instance, a physical device, a device with one compute queue,
 // all reached through volk (never through libvulkan's prototypes): instance-level functions by
-// volk's loader, device-level ones through a VolkDeviceTable so that several devices (and,
-// later, a renderer's adopted device) can live side by side.
+// volk's loader, device-level ones through a VolkDeviceTable so that several devices (a
+// renderer's adopted one among them) can live side by side.
+//
+// This header includes only <vulkan/vulkan.h>'s types: a host may include it beside its own
+// Vulkan prototypes or its own volk. The library's volk symbols are local to it (see
+// host/CMakeLists.txt), so they never bind to the host's Vulkan calls.
 #pragma once
 
-#include <volk.h>
+#include <vulkan/vulkan.h>
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
+
+struct VolkDeviceTable;  // volk's device function table (host/src only)
 
 namespace bspline::vulkan {
 
@@ -47,8 +54,9 @@ struct DeviceInfo {
   std::string name;
   VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
   std::uint32_t api_version = 0;
-  bool float64 = false;  // shaderFloat64
+  bool float64 = false;  // shaderFloat64 (of an adopted device: enabled by its renderer)
   VkDeviceSize max_storage_buffer_range = 0;
+  VkDeviceSize min_storage_buffer_offset_alignment = 0;
   std::uint32_t max_workgroup_count_x = 0;
   std::uint32_t max_workgroup_size_x = 0;
   std::uint32_t max_workgroup_invocations = 0;
@@ -72,11 +80,30 @@ struct ContextOptions {
   std::string loader = "libvulkan.so.1";
 };
 
-// Owns what it creates: instance, debug messenger, device. Movable, not copyable.
+// A renderer's Vulkan objects, lent to a Context (which never destroys them). The queue
+// family must support compute; `float64` says whether the device was created with
+// shaderFloat64 enabled (a capability of the physical device is not enough).
+struct AdoptedDevice {
+  PFN_vkGetInstanceProcAddr get_instance_proc_addr = nullptr;  // the renderer's loader entry
+  VkInstance instance = VK_NULL_HANDLE;
+  VkPhysicalDevice physical_device = VK_NULL_HANDLE;
+  VkDevice device = VK_NULL_HANDLE;
+  std::uint32_t queue_family = 0;
+  VkQueue queue = VK_NULL_HANDLE;
+  bool float64 = false;
+};
+
+// Owns what it creates: instance, debug messenger, device; never what it adopts. Movable, not
+// copyable. Whoever submits to the queue from other threads must synchronize with this
+// Context's submissions (Vulkan's rule for VkQueue).
 class Context {
  public:
   // Throws VulkanError: Failure::no_loader, no_device, or the Vulkan error of a failed call.
   explicit Context(const ContextOptions& options = {});
+  // Adopts a renderer's instance, device and queue (which must outlive this Context and every
+  // object made from it). Throws VulkanError(unsupported) for null handles, a missing entry
+  // point or a queue family without compute.
+  explicit Context(const AdoptedDevice& adopted);
   Context(Context&& other) noexcept;
   Context& operator=(Context&&) = delete;
   Context(const Context&) = delete;
@@ -92,7 +119,9 @@ class Context {
   VkDevice device() const noexcept { return device_; }
   VkQueue queue() const noexcept { return queue_; }
   std::uint32_t queue_family() const noexcept { return queue_family_; }
-  const VolkDeviceTable& table() const noexcept { return table_; }
+  bool adopted() const noexcept { return adopted_; }
+  // Device-level functions (volk's table; its definition is in host/src, not installed).
+  const VolkDeviceTable& table() const noexcept { return *table_; }
   const VkPhysicalDeviceMemoryProperties& memory() const noexcept { return memory_; }
 
   // A memory type among `allowed` bits with all of `required`, preferring those with all of
@@ -112,7 +141,8 @@ class Context {
   VkDevice device_ = VK_NULL_HANDLE;
   VkQueue queue_ = VK_NULL_HANDLE;
   std::uint32_t queue_family_ = 0;
-  VolkDeviceTable table_{};
+  std::unique_ptr<VolkDeviceTable> table_;
+  bool adopted_ = false;
   VkPhysicalDeviceMemoryProperties memory_{};
   DeviceInfo info_;
 };

@@ -5,7 +5,7 @@
 // the number of samples.
 #pragma once
 
-#include <volk.h>
+#include <vulkan/vulkan.h>
 
 #include <cstddef>
 #include <functional>
@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <tuple>
 #include <vector>
 
 #include "bspline/spline.hpp"
@@ -48,6 +49,52 @@ struct EvaluatorStats {
   std::size_t chunks = 0;          // in the last job
 };
 
+// How samples lie in a device buffer written by record() (and by Batch):
+// - packed: sample i's d values at elements i*d .. i*d+d-1 (a vertex attribute of d floats);
+// - std430: at element i*stride with stride 1, 2, 4, 4 for d = 1, 2, 3, 4: what a shader reads
+//   as `layout(std430) readonly buffer P { vec3 p[]; }` (vec3 padded to 16 bytes), or a vertex
+//   attribute with that stride. Dimensions above 4 are packed only.
+// With tangents, the first derivatives follow the positions, in the same layout.
+enum class Layout { packed, std430 };
+
+// Elements (floats or doubles) from one sample to the next.
+std::size_t stride_elements(Layout layout, std::size_t dimension);
+
+// Where record() put its samples, in bytes from the start of the caller's buffer.
+struct Placement {
+  VkDeviceSize positions = 0;  // the first sample's first value
+  VkDeviceSize tangents = 0;   // the first tangent (0 without tangents)
+  VkDeviceSize stride = 0;     // from one sample to the next
+  VkDeviceSize end = 0;        // one past the last byte written
+};
+
+struct RecordTarget {
+  VkBuffer buffer = VK_NULL_HANDLE;  // with VK_BUFFER_USAGE_STORAGE_BUFFER_BIT
+  VkDeviceSize offset = 0;           // a multiple of the value size (4 for f32, 8 for f64)
+  Layout layout = Layout::std430;
+  bool tangents = false;             // also f' after the positions (derivative order 0 only)
+};
+
+// A stage and access of the caller's use of the buffer, for a barrier record() adds.
+struct Barrier {
+  VkPipelineStageFlags stage = 0;
+  VkAccessFlags access = 0;
+};
+// before: the caller's earlier use of the range (e.g. the last frame's vertex reads), ordered
+// before the compute writes; after: the caller's next use (e.g. VK_PIPELINE_STAGE_VERTEX_INPUT_BIT
+// with VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT), ordered after them. Without them the caller
+// records both: src VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT / VK_ACCESS_SHADER_WRITE_BIT after.
+struct RecordBarriers {
+  std::optional<Barrier> before;
+  std::optional<Barrier> after;
+};
+
+namespace detail {
+class Kernel;
+struct JobConstants;
+struct Specialization;
+}  // namespace detail
+
 class Evaluator {
  public:
   // Uploads the spline. Throws VulkanError(unsupported) for f64 on a device without
@@ -69,16 +116,27 @@ class Evaluator {
   // Collects evaluate_at into a vector (t.size() x dimension).
   std::vector<double> evaluate_at(std::span<const double> t, int order = 0, std::optional<Extrapolation> mode = {});
 
-  // The uniform samples straight into a device buffer: count x dimension values of the
-  // evaluator's precision, packed, at `offset` (a multiple of minStorageBufferOffsetAlignment;
-  // the buffer needs VK_BUFFER_USAGE_STORAGE_BUFFER_BIT), in one dispatch (count <=
-  // chunk_samples()). Returns when they are written; they are then available to any later
-  // use of the buffer on this device or the host.
+  // Records the uniform samples of evaluate_uniform into the caller's command buffer, written
+  // into target.buffer as `Placement` says, with the barriers asked for. One dispatch: count <=
+  // chunk_samples(). Nothing is allocated per call except, once per distinct (buffer, offset,
+  // size), a descriptor set that later calls reuse; call forget(buffer) before destroying a
+  // buffer recorded into (once its command buffers have completed). The command buffer must
+  // be in the recording state, outside a render pass; it must complete before this evaluator
+  // is destroyed. Throws Error(parameter) for tangents with order != 0 or a misaligned offset.
+  Placement record(VkCommandBuffer command, const RecordTarget& target, std::size_t count, double a, double b,
+                   int order = 0, std::optional<Extrapolation> mode = {}, const RecordBarriers& barriers = {});
+  // Where record() would put `count` samples (no Vulkan calls).
+  Placement placement(const RecordTarget& target, std::size_t count) const;
+  void forget(VkBuffer buffer);
+
+  // record() on the evaluator's own command buffer, submitted and waited for: the samples are
+  // then available to any later use of the buffer on this device or the host.
   void evaluate_uniform_into(VkBuffer buffer, VkDeviceSize offset, std::size_t count, double a, double b, int order = 0,
-                             std::optional<Extrapolation> mode = {});
+                             std::optional<Extrapolation> mode = {}, Layout layout = Layout::packed);
 
   std::size_t chunk_samples() const noexcept { return chunk_samples_; }
   Precision precision() const noexcept { return precision_; }
+  std::size_t dimension() const noexcept { return dimension_; }
   const EvaluatorStats& stats() const noexcept { return stats_; }
 
  private:
@@ -86,12 +144,13 @@ class Evaluator {
   struct Job;
   void release() noexcept;
   void run(const Job& job, std::span<const double> positions, const SampleSink& sink);
-  VkPipeline pipeline(int order);
   void record_and_submit(Slot& slot, const Job& job, std::size_t first, std::size_t count,
-                         std::span<const double> positions, const VkDescriptorBufferInfo* destination);
+                         std::span<const double> positions);
   void deliver(Slot& slot, const SampleSink& sink);
   Job make_job(double a, double b, std::size_t total, bool explicit_positions, int order,
                std::optional<Extrapolation> mode) const;
+  detail::JobConstants job_constants(const Job& job) const;
+  detail::Specialization specialization(int order, bool tangents) const;
 
   const Context* context_;
   Precision precision_;
@@ -105,14 +164,12 @@ class Evaluator {
   std::size_t real_size_;
   std::size_t chunk_samples_ = 0;
   Buffer knots_, coefficients_;
-  VkShaderModule module_ = VK_NULL_HANDLE;
-  VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
-  VkPipelineLayout pipeline_layout_ = VK_NULL_HANDLE;
-  VkDescriptorPool descriptor_pool_ = VK_NULL_HANDLE;
+  std::unique_ptr<detail::Kernel> kernel_;
   VkCommandPool command_pool_ = VK_NULL_HANDLE;
-  std::map<int, VkPipeline> pipelines_;  // by derivative order
   std::vector<std::unique_ptr<Slot>> slots_;
-  std::vector<double> converted_;  // f32 chunk values as doubles
+  std::map<std::tuple<VkBuffer, VkDeviceSize, VkDeviceSize>, VkDescriptorSet> target_sets_;
+  std::vector<VkDescriptorSet> spare_sets_;  // from forget(), rewritten before reuse
+  std::vector<double> converted_;            // f32 chunk values as doubles
   EvaluatorStats stats_;
 };
 

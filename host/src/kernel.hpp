@@ -1,0 +1,98 @@
+// What the evaluator and the batch share: the compute shader, its descriptor set layout (the
+// six bindings of shaders/common.glsl), pipeline layout and push constants, pipelines cached
+// by their specialization constants, and descriptor sets from pools that grow. Internal to
+// host/src (it includes volk.h).
+#pragma once
+
+#include <volk.h>
+
+#include <array>
+#include <compare>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "bspline/vulkan/buffer.hpp"
+#include "bspline/vulkan/context.hpp"
+#include "bspline/vulkan/evaluator.hpp"
+
+namespace bspline::vulkan::detail {
+
+// The specialization constants of shaders/evaluate.comp (ids 0..8); write_only.comp reads
+// dimension and run.
+struct Specialization {
+  std::int32_t degree = 0, dimension = 0, derivative = 0, workgroup = 64, run = 1, max_degree = 1, max_dimension = 1,
+               batch = 0, tangents = 0;
+  auto operator<=>(const Specialization&) const = default;
+};
+
+// The push constants (shaders/common.glsl, `Job`), as doubles; converted to the shader's
+// precision when pushed.
+struct JobConstants {
+  double range_a = 0, range_b = 0, step = 0, domain_a = 0, domain_b = 0;
+  std::uint32_t degree = 0, dimension = 0, intervals = 0, knot_base = 0, coefficient_base = 0, periodic = 0,
+                extrapolation = 0, output_base = 0, stride = 0, tangent_base = 0, sample_start = 0, total_lo = 0,
+                total_hi = 0, count = 0, first_lo = 0, first_hi = 0, explicit_positions = 0, curves = 0;
+};
+
+// The batch table's rows (CURVE_INTS uints and CURVE_REALS reals per curve).
+constexpr std::size_t curve_ints = 13;
+constexpr std::size_t curve_reals = 5;
+// One curve's row, from the fields of `job` (the same names as the push constants).
+std::array<std::uint32_t, curve_ints> ints_row(const JobConstants& job);
+std::array<double, curve_reals> reals_row(const JobConstants& job);
+
+// Bindings 0..5: knots, coefficients, positions, values, curve ints, curve reals.
+using Bindings = std::array<VkDescriptorBufferInfo, 6>;
+
+class Kernel {
+ public:
+  Kernel(const Context& context, Precision precision, vulkan::Kernel shader);
+  Kernel(Kernel&& other) noexcept;
+  Kernel& operator=(Kernel&&) = delete;
+  Kernel(const Kernel&) = delete;
+  Kernel& operator=(const Kernel&) = delete;
+  ~Kernel();
+
+  // The pipeline for these constants, created on first use (its time added to
+  // pipeline_seconds()).
+  VkPipeline pipeline(const Specialization& constants);
+  // A descriptor set of the layout, from pools that grow; it lives as long as the Kernel.
+  VkDescriptorSet allocate_set();
+  void write_set(VkDescriptorSet set, const Bindings& bindings) const;
+  // Binds, pushes `job` and dispatches enough groups for job.count samples.
+  void record_dispatch(VkCommandBuffer command, const Specialization& constants, VkDescriptorSet set,
+                       const JobConstants& job);
+
+  const VolkDeviceTable& vk() const noexcept { return context_->table(); }
+  VkDevice device() const noexcept { return context_->device(); }
+  Precision precision() const noexcept { return precision_; }
+  std::size_t real_size() const noexcept { return precision_ == Precision::f64 ? 8 : 4; }
+  double pipeline_seconds() const noexcept { return pipeline_seconds_; }
+
+ private:
+  void release() noexcept;
+  const Context* context_;
+  Precision precision_;
+  VkShaderModule module_ = VK_NULL_HANDLE;
+  VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
+  VkPipelineLayout pipeline_layout_ = VK_NULL_HANDLE;
+  std::vector<VkDescriptorPool> pools_;
+  std::uint32_t sets_left_ = 0;  // in pools_.back()
+  std::map<Specialization, VkPipeline> pipelines_;
+  double pipeline_seconds_ = 0;
+};
+
+// Writes doubles into mapped memory as the shader's reals.
+void copy_as(Precision precision, std::span<const double> from, void* to);
+
+// A host-visible storage buffer holding `data` as the shader's reals (at least 16 bytes).
+Buffer upload(const Context& context, Precision precision, std::span<const double> data);
+
+// The barrier of RecordBarriers::before / after around the compute writes (none if absent).
+void record_barrier(const VolkDeviceTable& vk, VkCommandBuffer command, const std::optional<Barrier>& barrier,
+                    bool before);
+
+}  // namespace bspline::vulkan::detail
