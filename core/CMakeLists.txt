@@ -1,5 +1,6 @@
 # bspline::core: the math of the seed, pure C++20 (no Vulkan, no I/O).
 add_library(bspline_core
+  src/batch.cpp
   src/banded.cpp
   src/boundary.cpp
   src/cyclic.cpp
@@ -14,7 +15,8 @@ target_include_directories(bspline_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(bspline_core PUBLIC cxx_std_20)
-target_link_libraries(bspline_core PRIVATE $<BUILD_INTERFACE:bspline::warnings>)
+find_package(Threads REQUIRED)  # interpolate_all() solves a batch on several threads
+target_link_libraries(bspline_core PUBLIC Threads::Threads PRIVATE $<BUILD_INTERFACE:bspline::warnings>)
 
 install(TARGETS bspline_core EXPORT bspline-targets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -34,6 +34,7 @@ target_include_directories(bspline_volk PRIVATE ${VOLK_SOURCE_DIR} ${VULKAN_INCL
 target_compile_definitions(bspline_volk PRIVATE VK_NO_PROTOTYPES)
 
 add_library(bspline_vulkan_objects OBJECT
+  src/batch.cpp
   src/buffer.cpp
   src/context.cpp
   src/evaluator.cpp

@@ -17,41 +17,16 @@
 #include "bspline/vulkan/context.hpp"
 #include "bspline/vulkan/evaluator.hpp"
 #include "helpers.hpp"
+#include "vulkan_fixture.hpp"
 #include "oracles.hpp"
 
 using namespace bspline;
 using helpers::clamped_for;
 using helpers::closed;
 using namespace bspline::vulkan;
+using helpers::Vulkan;
 
 namespace {
-
-class Vulkan : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    messages_ = new std::vector<std::string>;
-    ContextOptions options;
-    options.validation = true;
-    options.on_message = [](Severity severity, std::string_view message) {
-      if (severity != Severity::info) messages_->push_back(std::string(message));
-    };
-    context_ = new Context(options);
-  }
-  static void TearDownTestSuite() {
-    delete context_;
-    context_ = nullptr;
-    EXPECT_TRUE(messages_->empty()) << "validation messages while destroying the context: " << messages_->front();
-    delete messages_;
-  }
-  void TearDown() override {
-    for (const std::string& m : *messages_) ADD_FAILURE() << "validation: " << m;
-    messages_->clear();
-  }
-  static Context* context_;
-  static std::vector<std::string>* messages_;
-};
-Context* Vulkan::context_ = nullptr;
-std::vector<std::string>* Vulkan::messages_ = nullptr;
 
 // Positions that cover what matters: a uniform sweep past both ends, every knot, both ends
 // exactly, and random points inside and outside.

@@ -1,0 +1,133 @@
+// Many splines in shared device buffers, evaluated in one dispatch: e.g. thousands of animation
+// curves of different degree and dimension, each with its own sample count and range. A plan
+// fixes the requests and their layout once (its table is uploaded once); recording it every
+// frame then allocates nothing.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+#include <tuple>
+#include <vector>
+
+#include "bspline/spline.hpp"
+#include "bspline/vulkan/buffer.hpp"
+#include "bspline/vulkan/context.hpp"
+#include "bspline/vulkan/evaluator.hpp"
+
+namespace bspline::vulkan {
+
+// One curve's samples: `count` uniform samples over [a, b] (default: its domain), both ends
+// included, numpy.linspace's rule.
+struct CurveRequest {
+  std::size_t count = 0;
+  std::optional<double> a, b;
+};
+
+// Where each curve's samples lie, in bytes from the start of the target (record) or in values
+// from the start of the result (Batch::evaluate, packed doubles).
+struct BatchPlacement {
+  std::vector<VkDeviceSize> positions;  // per curve: its first sample's first value
+  std::vector<VkDeviceSize> tangents;   // per curve: its first tangent (empty without tangents)
+  std::vector<VkDeviceSize> stride;     // per curve: from one sample to the next
+  VkDeviceSize end = 0;                 // one past the last byte (or value) written
+};
+
+class Batch;
+
+// A fixed set of requests for one Batch: layout, derivative order and extrapolation. Movable;
+// must not outlive its Batch, and must not be destroyed while a command buffer that recorded
+// it is pending.
+class BatchPlan {
+ public:
+  BatchPlan(BatchPlan&&) noexcept;
+  BatchPlan& operator=(BatchPlan&&) = delete;
+  BatchPlan(const BatchPlan&) = delete;
+  BatchPlan& operator=(const BatchPlan&) = delete;
+  ~BatchPlan();
+
+  // Offsets relative to the target's offset (add it for absolute positions).
+  const BatchPlacement& placement() const noexcept { return placement_; }
+  std::size_t samples() const noexcept { return samples_; }
+
+ private:
+  friend class Batch;
+  BatchPlan() = default;
+  Batch* batch_ = nullptr;
+  Buffer ints_, reals_;
+  BatchPlacement placement_;
+  std::size_t samples_ = 0;
+  int order_ = 0;
+  bool tangents_ = false;
+  std::map<std::tuple<VkBuffer, VkDeviceSize, VkDeviceSize>, VkDescriptorSet> sets_;
+};
+
+class Batch {
+ public:
+  // Uploads every spline (knots and coefficients into two shared buffers). Throws as
+  // Evaluator's constructor does, and Error(parameter) for an empty batch.
+  Batch(const Context& context, std::span<const Spline> splines, Precision precision, EvaluatorOptions options = {});
+  Batch(Batch&&) = delete;  // plans point to it
+  Batch(const Batch&) = delete;
+  Batch& operator=(const Batch&) = delete;
+  ~Batch();
+
+  std::size_t size() const noexcept { return curves_.size(); }
+
+  // One request per spline, in the splines' order. Layout as for Evaluator::record (each
+  // curve's block starts aligned to its stride); tangents only with order 0. Throws
+  // Error(parameter) for a wrong number of requests, a mode the curve cannot take (periodic on
+  // an open curve), tangents with order != 0, or more samples or bytes than one dispatch can
+  // take; Error(domain) under Extrapolation::error for a range outside a curve's domain.
+  BatchPlan plan(std::span<const CurveRequest> requests, Layout layout = Layout::std430, bool tangents = false,
+                 int order = 0, std::optional<Extrapolation> mode = {});
+
+  // Records the plan's single dispatch into the caller's command buffer, writing target
+  // (buffer, offset: a multiple of the value size) as plan.placement() says, with the barriers
+  // asked for (see RecordBarriers). The command buffer must be recording, outside a render
+  // pass. Call forget(buffer) before destroying a buffer recorded into.
+  void record(VkCommandBuffer command, BatchPlan& plan, VkBuffer buffer, VkDeviceSize offset = 0,
+              const RecordBarriers& barriers = {});
+  void forget(VkBuffer buffer);
+
+  // The plan's samples in one dispatch on the batch's own queue, as doubles: curve i's
+  // samples are `values[placement.positions[i] + s * d_i + k]` (packed, placement in values).
+  std::vector<double> evaluate(std::span<const CurveRequest> requests, int order = 0,
+                               std::optional<Extrapolation> mode = {}, BatchPlacement* placement = nullptr);
+
+  double pipeline_seconds() const noexcept;
+
+ private:
+  friend class BatchPlan;
+  struct Curve {
+    int degree;
+    std::size_t dimension, intervals, knot_base, coefficient_base;
+    double domain_a, domain_b;
+    bool periodic;
+  };
+  void release() noexcept;
+
+  const Context* context_;
+  Precision precision_;
+  EvaluatorOptions options_;
+  std::size_t real_size_;
+  std::vector<Curve> curves_;
+  int max_degree_ = 1;
+  std::size_t max_dimension_ = 1;
+  bool one_degree_ = true, one_dimension_ = true;
+  Buffer knots_, coefficients_;
+  std::unique_ptr<detail::Kernel> kernel_;
+  std::vector<VkDescriptorSet> spare_sets_;
+  // evaluate(): the output, a command buffer and a fence, reused.
+  Buffer output_;
+  VkCommandPool command_pool_ = VK_NULL_HANDLE;
+  VkCommandBuffer command_ = VK_NULL_HANDLE;
+  VkFence fence_ = VK_NULL_HANDLE;
+  std::vector<BatchPlan*> plans_;  // alive, so forget() reaches their sets
+};
+
+}  // namespace bspline::vulkan

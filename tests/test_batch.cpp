@@ -1,0 +1,135 @@
+// Batches of curves on lavapipe: one dispatch for many splines of different degree and
+// dimension, equal to evaluating each curve alone (and to the CPU); the multi-threaded CPU fit
+// equals the one-curve fit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "bspline/batch.hpp"
+#include "bspline/error.hpp"
+#include "bspline/interpolate.hpp"
+#include "bspline/vulkan/batch.hpp"
+#include "bspline/vulkan/evaluator.hpp"
+#include "helpers.hpp"
+#include "oracles.hpp"
+#include "vulkan_fixture.hpp"
+
+using namespace bspline;
+using namespace bspline::vulkan;
+
+namespace {
+
+class VulkanBatch : public helpers::Vulkan {};
+
+struct Curves {
+  std::vector<std::vector<double>> t, p;
+  std::vector<CurveProblem> problems;
+};
+
+// Curves of degrees 1..7 (odd: natural; even: clamped) and dimensions 1..4, 2..40 points.
+Curves mixed_curves(std::size_t count) {
+  Curves curves;
+  curves.t.resize(count);
+  curves.p.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const int degree = 1 + static_cast<int>(i % 7);
+    const std::size_t d = 1 + i % 4;
+    const std::size_t points = std::max<std::size_t>(2 + (i * 7) % 39, static_cast<std::size_t>(degree) + 1);
+    curves.t[i] = oracle::irregular_t(points, static_cast<unsigned>(100 + i));
+    curves.p[i] = oracle::random_values(points * d, static_cast<unsigned>(200 + i));
+    const Boundary boundary = degree % 2 == 1 ? Boundary::natural() : helpers::clamped_for(degree, d);
+    curves.problems.push_back({{curves.t[i], curves.p[i], d}, degree, boundary});
+  }
+  return curves;
+}
+
+}  // namespace
+
+TEST(BatchFit, ThreadsGiveTheSameSplinesAsOneByOne) {
+  const Curves curves = mixed_curves(40);
+  const std::vector<Spline> batch = interpolate_all(curves.problems, 2);
+  ASSERT_EQ(batch.size(), curves.problems.size());
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    const CurveProblem& problem = curves.problems[i];
+    const Spline alone = interpolate(problem.points, problem.degree, problem.boundary);
+    ASSERT_EQ(std::vector<double>(batch[i].coefficients().begin(), batch[i].coefficients().end()),
+              std::vector<double>(alone.coefficients().begin(), alone.coefficients().end()))
+        << "curve " << i;
+  }
+}
+
+TEST(BatchFit, TheFirstFailingCurveIsNamed) {
+  Curves curves = mixed_curves(6);
+  curves.problems[3].degree = 4;  // natural with an even degree
+  curves.problems[3].boundary = Boundary::natural();
+  try {
+    interpolate_all(curves.problems, 2);
+    FAIL() << "expected an error";
+  } catch (const Error& error) {
+    EXPECT_EQ(std::string(error.what()).rfind("curve 3: ", 0), 0u) << error.what();
+  }
+}
+
+TEST_F(VulkanBatch, OneDispatchEqualsEachCurveAlone) {
+  const Curves curves = mixed_curves(50);
+  const std::vector<Spline> splines = interpolate_all(curves.problems);
+  for (Precision precision : {Precision::f32, Precision::f64}) {
+    if (precision == Precision::f64 && !context_->info().float64) continue;
+    Batch batch(*context_, splines, precision);
+    std::vector<CurveRequest> requests;
+    for (std::size_t i = 0; i < splines.size(); ++i) {
+      const double a = splines[i].domain_begin(), b = splines[i].domain_end();
+      // Some curves sampled past their ends, one with none, others over their domain.
+      if (i % 5 == 1) {
+        requests.push_back({37 + i, a - 0.5, b + 0.25});
+      } else {
+        requests.push_back({i == 7 ? 0 : 11 + 3 * i, {}, {}});
+      }
+    }
+    for (int order : {0, 1, 2}) {
+      BatchPlacement placement;
+      const std::vector<double> values = batch.evaluate(requests, order, {}, &placement);
+      double worst = 0;
+      for (std::size_t i = 0; i < splines.size(); ++i) {
+        const std::size_t d = splines[i].dimension();
+        Evaluator alone(*context_, splines[i], precision);
+        std::vector<double> expected;
+        alone.evaluate_uniform(requests[i].count, requests[i].a.value_or(splines[i].domain_begin()),
+                               requests[i].b.value_or(splines[i].domain_end()), order, {},
+                               [&](std::size_t, std::span<const double> chunk) {
+                                 expected.insert(expected.end(), chunk.begin(), chunk.end());
+                               });
+        ASSERT_EQ(placement.stride[i], d);
+        for (std::size_t k = 0; k < expected.size(); ++k) {
+          const double got = values[placement.positions[i] + k];
+          if (precision == Precision::f64) {
+            ASSERT_EQ(got, expected[k]) << "curve " << i << " value " << k << " order " << order;
+          } else {
+            worst = std::max(worst, std::abs(got - expected[k]) / std::max(1.0, std::abs(expected[k])));
+          }
+        }
+      }
+      EXPECT_LE(worst, 1e-6) << "float32 batch vs float32 alone, order " << order;
+    }
+  }
+}
+
+TEST_F(VulkanBatch, RequestsAreChecked) {
+  const Curves curves = mixed_curves(3);
+  const std::vector<Spline> splines = interpolate_all(curves.problems);
+  Batch batch(*context_, splines, Precision::f32);
+  const std::vector<CurveRequest> two(2, CurveRequest{10, {}, {}});
+  EXPECT_THROW(batch.evaluate(two), Error);
+  const std::vector<CurveRequest> outside = {{10, {}, {}}, {10, -100.0, {}}, {10, {}, {}}};
+  try {
+    batch.evaluate(outside, 0, Extrapolation::error);
+    FAIL() << "expected a domain error";
+  } catch (const Error& error) {
+    EXPECT_EQ(error.kind(), ErrorKind::domain);
+    EXPECT_EQ(std::string(error.what()).rfind("curve 1: ", 0), 0u) << error.what();
+  }
+  const std::vector<CurveRequest> three(3, CurveRequest{10, {}, {}});
+  EXPECT_THROW(batch.plan(three, Layout::std430, true, 1), Error);  // tangents need order 0
+  EXPECT_THROW(batch.evaluate(three, 0, Extrapolation::periodic), Error);
+}
