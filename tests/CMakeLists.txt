@@ -25,3 +25,16 @@ if(NOT lavapipe_icd)
 endif()
 list(GET lavapipe_icd 0 lavapipe_icd)
 gtest_discover_tests(bspline_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=${lavapipe_icd}")
+
+# The embedding host: links libvulkan itself (the one place that does) and calls Vulkan through
+# its prototypes beside bspline::vulkan, which adopts its device.
+find_library(VULKAN_LIBRARY NAMES vulkan REQUIRED)
+add_executable(bspline_embedding_tests test_embedding.cpp)
+target_link_libraries(bspline_embedding_tests PRIVATE bspline::core bspline::vulkan ${VULKAN_LIBRARY}
+  GTest::gtest_main bspline::warnings)
+target_compile_options(bspline_embedding_tests PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-missing-field-initializers>)
+gtest_discover_tests(bspline_embedding_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=${lavapipe_icd}")
+
+# volk's symbols must not be visible outside the library (see host/CMakeLists.txt).
+add_test(NAME VulkanLibrary.ExportsNoVolkSymbols
+  COMMAND sh -c "! nm -g --defined-only "$<TARGET_FILE:bspline_vulkan>" | grep -E ' (vk|volk)[A-Za-z]'")
