@@ -78,3 +78,5 @@ target_link_libraries(bspline_cli_lib PUBLIC bspline::core bspline::vulkan PRIVA
 add_executable(bspline cli/main.cpp)
 target_link_libraries(bspline PRIVATE bspline_cli_lib CLI11::CLI11 bspline::warnings)
 install(TARGETS bspline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS bspline_vulkan EXPORT bspline-targets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/bspline DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -37,4 +37,12 @@ gtest_discover_tests(bspline_embedding_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENV
 
 # volk's symbols must not be visible outside the library (see host/CMakeLists.txt).
 add_test(NAME VulkanLibrary.ExportsNoVolkSymbols
-  COMMAND sh -c "! nm -g --defined-only "$<TARGET_FILE:bspline_vulkan>" | grep -E ' (vk|volk)[A-Za-z]'")
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_no_volk_symbols.sh $<TARGET_FILE:bspline_vulkan>)
+
+# find_package(bspline) from a fresh install: examples/consumer builds and runs.
+add_test(NAME Package.ConsumerBuildsAgainstAFreshInstall
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+set_tests_properties(Package.ConsumerBuildsAgainstAFreshInstall PROPERTIES
+  ENVIRONMENT "VK_DRIVER_FILES=${lavapipe_icd}" TIMEOUT 300)
