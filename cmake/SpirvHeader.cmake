@@ -1,5 +1,5 @@
-# bspline_spirv_header(OUTPUT <header> SOURCE <file.comp> NAME <c-identifier> [DEFINES D1 D2 ...])
-# Compiles a GLSL compute shader to SPIR-V at build time with glslangValidator and writes it as
+# bspline_spirv_header(OUTPUT <header> SOURCE <file.comp|.vert|.frag> NAME <c-identifier> [DEFINES D1 D2 ...])
+# Compiles a GLSL shader (stage from the extension: .comp, .vert, .frag) to SPIR-V at build time with glslangValidator and writes it as
 # a C header (`const uint32_t NAME[]`), tracking #includes through a depfile. Nothing
 # generated is committed: the header lives in the build folder.
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)

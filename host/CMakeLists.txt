@@ -63,6 +63,18 @@ target_include_directories(bspline_vulkan
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(bspline_vulkan PUBLIC bspline::core ${CMAKE_DL_LIBS})
 
+# The PNG plot's graphics shaders.
+foreach(stage vert frag)
+  bspline_spirv_header(OUTPUT ${generated}/plot_${stage}.h SOURCE ${PROJECT_SOURCE_DIR}/shaders/plot.${stage}
+    NAME plot_${stage})
+endforeach()
+# The plot's renderer reaches Vulkan through a volk of its own (the library's is private to
+# it): the CLI is a host that owns its device and lends it to the evaluator.
+add_library(bspline_cli_volk OBJECT ${VOLK_SOURCE_DIR}/volk.c)
+target_include_directories(bspline_cli_volk PRIVATE ${VOLK_SOURCE_DIR} ${VULKAN_INCLUDE_DIR})
+target_compile_definitions(bspline_cli_volk PRIVATE VK_NO_PROTOTYPES)
+find_package(PNG REQUIRED)  # libpng writes the PNG plot
+
 # The CLI's logic as a library, so tests can call the readers and writers directly.
 add_library(bspline_cli_lib STATIC
   cli/commands.cpp
@@ -71,9 +83,17 @@ add_library(bspline_cli_lib STATIC
   cli/io.cpp
   cli/npy.cpp
   cli/output.cpp
-  cli/spline_json.cpp)
-target_include_directories(bspline_cli_lib PUBLIC cli)
-target_link_libraries(bspline_cli_lib PUBLIC bspline::core bspline::vulkan PRIVATE nlohmann_json::nlohmann_json bspline::warnings)
+  cli/plot.cpp
+  cli/plot_png.cpp
+  cli/spline_json.cpp
+  ${generated}/plot_vert.h
+  ${generated}/plot_frag.h
+  $<TARGET_OBJECTS:bspline_cli_volk>)
+set_source_files_properties(cli/plot_png.cpp PROPERTIES COMPILE_DEFINITIONS VK_NO_PROTOTYPES
+  COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-missing-field-initializers>)
+target_include_directories(bspline_cli_lib PUBLIC cli PRIVATE ${generated} ${VOLK_SOURCE_DIR})
+target_link_libraries(bspline_cli_lib PUBLIC bspline::core bspline::vulkan
+  PRIVATE nlohmann_json::nlohmann_json PNG::PNG ${CMAKE_DL_LIBS} bspline::warnings)
 
 add_executable(bspline cli/main.cpp)
 target_link_libraries(bspline PRIVATE bspline_cli_lib CLI11::CLI11 bspline::warnings)

@@ -144,8 +144,10 @@ void main() {
     const uint first_span = uint(n);
     const uint last_span = first_span + curve.intervals - 1u;
     const uint local = g - curve.sample_start;
-    const uint out_base = curve.output_base + local * curve.stride;
-    const uint tangent_out = curve.tangent_base + local * curve.stride;
+    // A batch's table is relative to the target's start, job.output_base.
+    const uint batch_base = BATCH != 0 ? job.output_base : 0u;
+    const uint out_base = batch_base + curve.output_base + local * curve.stride;
+    const uint tangent_out = batch_base + curve.tangent_base + local * curve.stride;
 
     // The sample position, as the CPU computes it (numpy.linspace's rule for the grid).
     precise REAL x;

@@ -296,3 +296,23 @@ TEST_F(Cli, InterruptedRunLeavesNoFile) {
     expect_no_files_but({"seed.csv", "rc.txt"});
   }
 }
+
+TEST_F(Cli, PlotWritesPngAndSvg) {
+  const Result png = run("plot seed.csv -o seed.png");
+  ASSERT_EQ(png.code, 0) << png.err;
+  EXPECT_EQ(read("seed.png").substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  const Result svg = run("plot seed.csv --count 50 -o seed.svg");
+  ASSERT_EQ(svg.code, 0) << svg.err;
+  EXPECT_EQ(read("seed.svg").rfind("<svg", 0), 0u);
+  EXPECT_NE(read("seed.svg").find("<polyline"), std::string::npos);
+}
+
+TEST_F(Cli, PlotRefusesWhatItCannotDraw) {
+  expect_failure("plot seed.csv -o seed.jpg", 2, "-o seed.jpg: a plot is written to a .png or .svg file");
+  expect_failure("plot seed.csv --count 1 -o seed.svg", 2, "--count 1: a plot takes 2 to 10000000 samples");
+  const Result r = run("plot seed.csv -o seed.png", no_driver);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("a PNG plot is drawn on a Vulkan device"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("write an .svg instead"), std::string::npos) << r.err;
+  expect_no_files_but({"seed.csv"});
+}

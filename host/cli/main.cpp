@@ -1,4 +1,4 @@
-// The `bspline` executable: subcommands fit, sample, demo, devices. This is the one place where errors
+// The `bspline` executable: subcommands fit, sample, plot, demo, devices. This is the one place where errors
 // become a one-line message on stderr and an exit code: 1 for bad input (files, data,
 // numerics), 2 for bad usage (options).
 #include <CLI/CLI.hpp>
@@ -9,6 +9,7 @@
 #include "bspline/error.hpp"
 #include "bspline/vulkan/context.hpp"
 #include "commands.hpp"
+#include "plot.hpp"
 
 namespace {
 
@@ -67,6 +68,15 @@ int main(int argc, char** argv) {
                      "Vulkan arithmetic: f32 | f64 (default: f64 where the device has shaderFloat64)");
   sample->add_option("-o,--output", sample_options.output, "output .csv | .f32 | .f64 | .npy (default: CSV on stdout)");
 
+  PlotOptions plot_options;
+  CLI::App* plot = app.add_subcommand("plot", "draw the curve, its points and labelled axes as PNG or SVG");
+  plot->add_option("INPUT", plot_options.source.input, "points file, as for fit")->required();
+  add_source_options(*plot, plot_options.source);
+  plot->add_option("--count", plot_options.count, "samples along the curve (default 1000)");
+  plot->add_option("-o,--output", plot_options.output,
+                   "out.png (drawn on a Vulkan device) | out.svg (written from the CPU samples)")
+      ->required();
+
   CLI::App* demo = app.add_subcommand("demo", "the seed's worked example, step by step");
   CLI::App* devices = app.add_subcommand("devices", "list the Vulkan devices and their limits");
 
@@ -83,6 +93,7 @@ int main(int argc, char** argv) {
   try {
     if (fit->parsed()) run_fit(fit_source, fit_output);
     if (sample->parsed()) run_sample(sample_options);
+    if (plot->parsed()) run_plot(plot_options);
     if (demo->parsed()) run_demo();
     if (devices->parsed()) run_devices();
     return 0;
