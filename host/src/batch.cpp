@@ -254,28 +254,18 @@ void Batch::forget(VkBuffer buffer) {
   }
 }
 
+void Batch::evaluate_into(BatchPlan& plan, VkBuffer buffer, VkDeviceSize offset) {
+  detail::run_once(*context_, command_, fence_, [&](VkCommandBuffer command, const RecordBarriers& barriers) {
+    record(command, plan, buffer, offset, barriers);
+  });
+}
+
 std::vector<double> Batch::evaluate(std::span<const CurveRequest> requests, int order,
                                     std::optional<Extrapolation> mode, BatchPlacement* placement) {
   BatchPlan plan = this->plan(requests, Layout::packed, false, order, mode);
   const VkDeviceSize bytes = std::max<VkDeviceSize>(plan.placement_.end, 16);
   if (output_.size() < bytes) output_ = Buffer(*context_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-  const VolkDeviceTable& vk = context_->table();
-  const VkDevice device = context_->device();
-  check(vk.vkResetCommandBuffer(command_, 0), "vkResetCommandBuffer");
-  VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  check(vk.vkBeginCommandBuffer(command_, &begin), "vkBeginCommandBuffer");
-  // The last evaluate()'s host reads before these writes; the host's reads after them.
-  record(command_, plan, output_.handle(), 0,
-         {Barrier{VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT},
-          Barrier{VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT}});
-  check(vk.vkEndCommandBuffer(command_), "vkEndCommandBuffer");
-  check(vk.vkResetFences(device, 1, &fence_), "vkResetFences");
-  VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-  submit.commandBufferCount = 1;
-  submit.pCommandBuffers = &command_;
-  check(vk.vkQueueSubmit(context_->queue(), 1, &submit, fence_), "vkQueueSubmit");
-  check(vk.vkWaitForFences(device, 1, &fence_, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+  evaluate_into(plan, output_.handle(), 0);
   const std::size_t values = plan.placement_.end / real_size_;
   std::vector<double> out(values);
   if (precision_ == Precision::f64) {

@@ -302,29 +302,9 @@ void Evaluator::forget(VkBuffer buffer) {
 void Evaluator::evaluate_uniform_into(VkBuffer buffer, VkDeviceSize offset, std::size_t count, double a, double b,
                                       int order, std::optional<Extrapolation> mode, Layout layout) {
   Slot& slot = *slots_.front();
-  const VolkDeviceTable& vk = context_->table();
-  const VkDevice device = context_->device();
-  check(vk.vkResetCommandBuffer(slot.command, 0), "vkResetCommandBuffer");
-  VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  check(vk.vkBeginCommandBuffer(slot.command, &begin), "vkBeginCommandBuffer");
-  // Any earlier use of the buffer, on the device or the host, before; any later use after.
-  const Barrier anything{VK_PIPELINE_STAGE_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_HOST_BIT,
-                         VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT | VK_ACCESS_HOST_READ_BIT |
-                             VK_ACCESS_HOST_WRITE_BIT};
-  try {
-    record(slot.command, {buffer, offset, layout, false}, count, a, b, order, mode, {anything, anything});
-  } catch (...) {
-    vk.vkEndCommandBuffer(slot.command);
-    throw;
-  }
-  check(vk.vkEndCommandBuffer(slot.command), "vkEndCommandBuffer");
-  check(vk.vkResetFences(device, 1, &slot.fence), "vkResetFences");
-  VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-  submit.commandBufferCount = 1;
-  submit.pCommandBuffers = &slot.command;
-  check(vk.vkQueueSubmit(context_->queue(), 1, &submit, slot.fence), "vkQueueSubmit");
-  check(vk.vkWaitForFences(device, 1, &slot.fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+  detail::run_once(*context_, slot.command, slot.fence, [&](VkCommandBuffer command, const RecordBarriers& barriers) {
+    record(command, {buffer, offset, layout, false}, count, a, b, order, mode, barriers);
+  });
 }
 
 void Evaluator::run(const Job& job, std::span<const double> positions, const SampleSink& sink) {

@@ -95,6 +95,32 @@ void record_barrier(const VolkDeviceTable& vk, VkCommandBuffer command, const st
   }
 }
 
+void run_once(const Context& context, VkCommandBuffer command, VkFence fence,
+              const std::function<void(VkCommandBuffer, const RecordBarriers&)>& body) {
+  const VolkDeviceTable& vk = context.table();
+  const VkDevice device = context.device();
+  check(vk.vkResetCommandBuffer(command, 0), "vkResetCommandBuffer");
+  VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  check(vk.vkBeginCommandBuffer(command, &begin), "vkBeginCommandBuffer");
+  const Barrier anything{VK_PIPELINE_STAGE_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_HOST_BIT,
+                         VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT | VK_ACCESS_HOST_READ_BIT |
+                             VK_ACCESS_HOST_WRITE_BIT};
+  try {
+    body(command, {anything, anything});
+  } catch (...) {
+    vk.vkEndCommandBuffer(command);
+    throw;
+  }
+  check(vk.vkEndCommandBuffer(command), "vkEndCommandBuffer");
+  check(vk.vkResetFences(device, 1, &fence), "vkResetFences");
+  VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &command;
+  check(vk.vkQueueSubmit(context.queue(), 1, &submit, fence), "vkQueueSubmit");
+  check(vk.vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+}
+
 Kernel::Kernel(const Context& context, Precision precision, vulkan::Kernel shader)
     : context_(&context), precision_(precision) {
   const VolkDeviceTable& vk = context.table();

@@ -9,6 +9,7 @@
 #include <array>
 #include <compare>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <span>
@@ -90,6 +91,12 @@ void copy_as(Precision precision, std::span<const double> from, void* to);
 
 // A host-visible storage buffer holding `data` as the shader's reals (at least 16 bytes).
 Buffer upload(const Context& context, Precision precision, std::span<const double> data);
+
+// Records `body` into `command` (reset first) between barriers that order it after any earlier
+// use of memory and before any later one (device or host), submits it on the context's queue
+// with `fence`, and waits.
+void run_once(const Context& context, VkCommandBuffer command, VkFence fence,
+              const std::function<void(VkCommandBuffer, const RecordBarriers&)>& body);
 
 // The barrier of RecordBarriers::before / after around the compute writes (none if absent).
 void record_barrier(const VolkDeviceTable& vk, VkCommandBuffer command, const std::optional<Barrier>& barrier,

@@ -94,6 +94,10 @@ class Batch {
               const RecordBarriers& barriers = {});
   void forget(VkBuffer buffer);
 
+  // record() on the batch's own command buffer, submitted and waited for: the samples are then
+  // in `buffer` for any later use on this device or the host.
+  void evaluate_into(BatchPlan& plan, VkBuffer buffer, VkDeviceSize offset = 0);
+
   // The plan's samples in one dispatch on the batch's own queue, as doubles: curve i's
   // samples are `values[placement.positions[i] + s * d_i + k]` (packed, placement in values).
   std::vector<double> evaluate(std::span<const CurveRequest> requests, int order = 0,
