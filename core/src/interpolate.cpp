@@ -141,6 +141,28 @@ Problem make_problem(const Points& points, int degree, const Boundary& boundary)
 // Periodic unknowns are shifted by s so that the band [N_i .. N_{i+n-1}] of row i is centred.
 int periodic_shift(int degree) { return (degree - 1) / 2; }
 
+// Every knot interval must be at least the smallest normal double, so that the basis
+// reciprocals 1 / (l_{j+1} - l_j) stay finite. t is strictly increasing, but its gaps may be
+// subnormal, and the periodic extension t_k + (t_m - t_0) may round two knots together.
+void require_resolvable_knots(const Problem& problem, std::span<const double> knots) {
+  const auto& t = problem.points.t;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (t[i] - t[i - 1] >= std::numeric_limits<double>::min()) continue;
+    throw Error(ErrorKind::data,
+                "t[" + std::to_string(i) + "] - t[" + std::to_string(i - 1) + "] = " + format_number(t[i] - t[i - 1]) +
+                    " is below the smallest normal double (2.2e-308): the basis would divide by it",
+                i);
+  }
+  for (std::size_t j = 1; j < knots.size(); ++j) {
+    if (knots[j] - knots[j - 1] >= std::numeric_limits<double>::min()) continue;
+    throw Error(ErrorKind::data, std::string(problem.periodic ? "the periodic extension of t by its period "
+                                                               : "the extension of t beyond its ends by ") +
+                                     format_number(problem.periodic ? t.back() - t.front() : t[1] - t[0]) +
+                                     " merges two knots near " + format_number(knots[j]) +
+                                     " in double precision (the intervals of t are too small for its magnitude)");
+  }
+}
+
 CollocationSystem build_system(const Problem& problem) {
   const int n = problem.degree;
   const std::size_t d = problem.points.dimension;
@@ -167,6 +189,7 @@ CollocationSystem build_system(const Problem& problem) {
   const std::size_t size = problem.size();
   detail::Vector<double> knots(knot_count(problem.intervals(), n));
   fill_knots(problem.points.t, n, problem.periodic, knots);
+  require_resolvable_knots(problem, knots);
   CollocationSystem system{std::move(knots), BandedMatrix(size, lower, upper, problem.periodic),
                            detail::Vector<double>(size * d),
                            problem.periodic ? static_cast<std::size_t>(periodic_shift(n)) : 0};
@@ -187,7 +210,14 @@ CollocationSystem build_system(const Problem& problem) {
       for (int k = 0; k <= degree; ++k) {
         const double value = N[static_cast<std::size_t>(k)];
         if (value == 0.0) continue;  // the structural zeros are exact and lie outside the band
-        system.matrix.at(row, first_offset + k) = value;
+        const int offset = first_offset + k;
+        if (offset < -system.matrix.lower() || offset > system.matrix.upper()) {
+          // Only a basis that broke down (overflow in a derivative row) lands here.
+          throw Error(ErrorKind::numerical, "the interpolation system overflows at row " + std::to_string(row) +
+                                                " (t = " + format_number(r.t) + "): the spacing of t is too small "
+                                                "for this degree and these end conditions");
+        }
+        system.matrix.at(row, offset) = value;
       }
       std::copy_n(r.target, d, system.rhs.data() + row * d);
     });
@@ -250,7 +280,50 @@ CollocationSystem assemble(const Points& points, int degree, const Boundary& bou
   return build_system(make_problem(points, degree, boundary));
 }
 
+namespace {
+
+Spline interpolate_as_given(const Points& points, int degree, const Boundary& boundary);
+
+// The same problem over u = (t - t_0) / (t_m - t_0): B-spline coefficients do not change under
+// an affine map of the knots, and derivative conditions of order k scale by (t_m - t_0)^k.
+// Used when t's scale is so small or large that the derivative rows over- or underflow.
+Spline interpolate_normalized(const Points& points, int degree, const Boundary& boundary) {
+  const double t0 = points.t.front();
+  const double length = points.t.back() - t0;
+  std::vector<double> u(points.t.size());
+  for (std::size_t i = 0; i < u.size(); ++i) u[i] = (points.t[i] - t0) / length;
+  u.back() = 1.0;
+  Boundary scaled = boundary;
+  for (EndCondition& condition : scaled.conditions) {
+    for (double& v : condition.value) v *= std::pow(length, condition.order);
+  }
+  const Spline unit = interpolate_as_given({u, points.values, points.dimension}, degree, scaled);
+  detail::Vector<double> knots(knot_count(points.t.size() - 1, degree));
+  fill_knots(points.t, degree, boundary.kind == Boundary::Kind::periodic, knots);
+  return Spline(degree, points.dimension, knots, unit.coefficients(), boundary);
+}
+
+bool extreme_scale(std::span<const double> t) {
+  const double length = t.back() - t.front();
+  return length < 1e-60 || length > 1e60;
+}
+
+}  // namespace
+
 Spline interpolate(const Points& points, int degree, const Boundary& boundary) {
+  try {
+    return interpolate_as_given(points, degree, boundary);
+  } catch (const Error& error) {
+    // Exact as given wherever it works (bit for bit like other solvers); rescaled only when
+    // the scale of t broke the derivative rows.
+    if (error.kind() != ErrorKind::numerical || !extreme_scale(points.t)) throw;
+    return interpolate_normalized(points, degree, boundary);
+  }
+}
+
+namespace {
+
+Spline interpolate_as_given(const Points& points, int degree, const Boundary& boundary) {
   // A miss above `refine` gets up to `max_refinements` steps of iterative refinement (while
   // they help); one still above `fail` is an error: the system is too ill-conditioned for
   // these points to be met.
@@ -319,5 +392,7 @@ Spline interpolate(const Points& points, int degree, const Boundary& boundary) {
   return Spline(degree, d, std::move(system.knots), problem.periodic ? std::move(periodic_coefficients) : std::move(x),
                 boundary);
 }
+
+}  // namespace
 
 }  // namespace bspline
