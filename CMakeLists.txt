@@ -18,7 +18,8 @@ include(GNUInstallDirs)
 
 if(BSPLINE_SANITIZE OR BSPLINE_FUZZ)
   # Every object, so that a report points into the project's code wherever it starts.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # -UNDEBUG: the kernels' assertions run too, whatever the build type.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -UNDEBUG)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(BSPLINE_FUZZ)

@@ -15,7 +15,8 @@ add_executable(bspline_tests
   test_vulkan.cpp
   test_batch.cpp
   test_plot.cpp
-  test_limits.cpp)
+  test_limits.cpp
+  test_resources.cpp)
 target_link_libraries(bspline_tests PRIVATE bspline::core bspline::vulkan bspline_cli_lib GTest::gtest_main bspline::warnings)
 target_compile_definitions(bspline_tests PRIVATE BSPLINE_EXE="$<TARGET_FILE:bspline>")
 add_dependencies(bspline_tests bspline)

@@ -92,9 +92,6 @@ Evaluator::Evaluator(const Context& context, const Spline& spline, Precision pre
     constexpr std::uint32_t slot_count = 2;  // one computing while the other is copied out
     for (std::uint32_t s = 0; s < slot_count; ++s) {
       auto slot = std::make_unique<Slot>();
-      const VkDeviceSize bytes = chunk_samples_ * per_sample;
-      slot->values = Buffer(context, bytes, storage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, direct);
-      if (!direct) slot->staging = Buffer(context, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
       slot->set = kernel_->allocate_set();
       VkCommandBufferAllocateInfo command_allocate{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
       command_allocate.commandPool = command_pool_;
@@ -104,6 +101,33 @@ Evaluator::Evaluator(const Context& context, const Spline& spline, Precision pre
       VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
       check(vk.vkCreateFence(device, &fence_info, nullptr, &slot->fence), "vkCreateFence");
       slots_.push_back(std::move(slot));
+    }
+    // The chunk buffers. Out of memory: halve the chunk and try again, down to a floor; only
+    // then is it reported (with the smallest size tried).
+    constexpr std::size_t smallest_chunk = 4096;
+    for (;;) {
+      try {
+        for (const auto& slot : slots_) {
+          const VkDeviceSize bytes = chunk_samples_ * per_sample;
+          slot->values = Buffer(context, bytes, storage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, direct);
+          if (!direct) slot->staging = Buffer(context, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+        }
+        break;
+      } catch (const VulkanError& error) {
+        if (error.failure() != Failure::out_of_memory) throw;
+        for (const auto& slot : slots_) {
+          slot->values = Buffer();
+          slot->staging = Buffer();
+        }
+        if (chunk_samples_ <= smallest_chunk) {
+          throw VulkanError(Failure::out_of_memory,
+                            std::string(error.what()) + ", even for chunks of " + std::to_string(chunk_samples_) +
+                                " samples (" + std::to_string(chunk_samples_ * per_sample) + " bytes)",
+                            error.result());
+        }
+        chunk_samples_ = std::max(chunk_samples_ / 2, smallest_chunk);
+        ++stats_.memory_retries;
+      }
     }
   } catch (...) {
     release();

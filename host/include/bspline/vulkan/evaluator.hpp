@@ -47,6 +47,7 @@ struct EvaluatorStats {
   double pipeline_seconds = 0;     // creating compute pipelines (first use of a derivative order)
   double first_chunk_seconds = 0;  // from the last job's start to its first chunk delivered
   std::size_t chunks = 0;          // in the last job
+  std::size_t memory_retries = 0;  // chunk sizes halved because the device ran out of memory
 };
 
 // How samples lie in a device buffer written by record() (and by Batch):
