@@ -27,7 +27,7 @@ endforeach()
 # are named like libvulkan's functions, so they must not be visible outside bspline::vulkan: a
 # host linking libvulkan, or its own volk, would bind its calls to them. volk is compiled
 # hidden, partially linked with the library's objects into one, and its symbols (vk*, volk*;
-# no C++ name starts so) made local there.
+# no C++ name starts so; and AddressSanitizer's __odr_asan.vk* twins) made local there.
 add_library(bspline_volk OBJECT ${VOLK_SOURCE_DIR}/volk.c)
 set_target_properties(bspline_volk PROPERTIES C_VISIBILITY_PRESET hidden)
 target_include_directories(bspline_volk PRIVATE ${VOLK_SOURCE_DIR} ${VULKAN_INCLUDE_DIR})
@@ -51,7 +51,8 @@ target_compile_options(bspline_vulkan_objects PRIVATE $<$<CXX_COMPILER_ID:GNU,Cl
 set(combined ${CMAKE_CURRENT_BINARY_DIR}/bspline_vulkan_combined.o)
 add_custom_command(OUTPUT ${combined}
   COMMAND ${CMAKE_LINKER} -r -o ${combined} $<TARGET_OBJECTS:bspline_vulkan_objects> $<TARGET_OBJECTS:bspline_volk>
-  COMMAND ${CMAKE_OBJCOPY} --wildcard --localize-symbol=vk* --localize-symbol=volk* ${combined}
+  COMMAND ${CMAKE_OBJCOPY} --wildcard --localize-symbol=vk* --localize-symbol=volk* --localize-symbol=__odr_asan.vk*
+          --localize-symbol=__odr_asan.volk* ${combined}
   DEPENDS bspline_vulkan_objects bspline_volk $<TARGET_OBJECTS:bspline_vulkan_objects> $<TARGET_OBJECTS:bspline_volk>
   COMMAND_EXPAND_LISTS VERBATIM
   COMMENT "bspline::vulkan with volk inside, volk's symbols local")

@@ -120,6 +120,7 @@ struct Host {
     if (device != VK_NULL_HANDLE) {
       vkDeviceWaitIdle(device);
       vkDestroyFence(device, fence, nullptr);
+      vkFreeCommandBuffers(device, pool, 1, &command);
       vkDestroyCommandPool(device, pool, nullptr);
       vkDestroyDevice(device, nullptr);
     }
