@@ -27,6 +27,14 @@ if(NOT lavapipe_icd)
   set(lavapipe_icd /usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
 endif()
 list(GET lavapipe_icd 0 lavapipe_icd)
+# Sanitizer build: Vulkan's driver and layer stay mapped for LeakSanitizer, and its one
+# suppression, for the validation layer's own teardown (see sanitizer_hooks.cpp).
+if(BSPLINE_SANITIZE)
+  add_library(bspline_sanitizer_hooks OBJECT sanitizer_hooks.cpp)
+  foreach(program bspline_tests bspline)
+    target_link_libraries(${program} PRIVATE bspline_sanitizer_hooks ${CMAKE_DL_LIBS})
+  endforeach()
+endif()
 gtest_discover_tests(bspline_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=${lavapipe_icd}")
 
 # The embedding host: links libvulkan itself (the one place that does) and calls Vulkan through
@@ -36,16 +44,27 @@ add_executable(bspline_embedding_tests test_embedding.cpp)
 target_link_libraries(bspline_embedding_tests PRIVATE bspline::core bspline::vulkan ${VULKAN_LIBRARY}
   GTest::gtest_main bspline::warnings)
 target_compile_options(bspline_embedding_tests PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-missing-field-initializers>)
+if(BSPLINE_SANITIZE)
+  target_link_libraries(bspline_embedding_tests PRIVATE bspline_sanitizer_hooks ${CMAKE_DL_LIBS})
+endif()
 gtest_discover_tests(bspline_embedding_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=${lavapipe_icd}")
 
 # volk's symbols must not be visible outside the library (see host/CMakeLists.txt).
 add_test(NAME VulkanLibrary.ExportsNoVolkSymbols
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_no_volk_symbols.sh $<TARGET_FILE:bspline_vulkan>)
 
-# find_package(bspline) from a fresh install: examples/consumer builds and runs.
+# find_package(bspline) from a fresh install: examples/consumer builds and runs. A sanitized
+# install needs the sanitizers' runtime (and the hooks above) in the consumer too.
+set(consumer_compile_flags "")
+set(consumer_link_flags "")
+if(BSPLINE_SANITIZE)
+  set(consumer_compile_flags "-fsanitize=address,undefined")
+  set(consumer_link_flags "-fsanitize=address,undefined $<TARGET_OBJECTS:bspline_sanitizer_hooks> -ldl")
+endif()
 add_test(NAME Package.ConsumerBuildsAgainstAFreshInstall
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
+          "-DCOMPILE_FLAGS=${consumer_compile_flags}" "-DLINK_FLAGS=${consumer_link_flags}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(Package.ConsumerBuildsAgainstAFreshInstall PROPERTIES
   ENVIRONMENT "VK_DRIVER_FILES=${lavapipe_icd}" TIMEOUT 300)

@@ -1,6 +1,7 @@
 # Installs the built project into a fresh prefix, builds examples/consumer against it with
 # find_package(bspline), and runs it: it must print 11 samples, f(0) = 0 and f(5) = -1.
-# Arguments: -DBUILD_DIR= -DSOURCE_DIR= -DWORK_DIR= -DGENERATOR=
+# Arguments: -DBUILD_DIR= -DSOURCE_DIR= -DWORK_DIR= -DGENERATOR= and, for a sanitized build,
+# -DCOMPILE_FLAGS= -DLINK_FLAGS= for the consumer.
 file(REMOVE_RECURSE ${WORK_DIR})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix
                 RESULT_VARIABLE result OUTPUT_QUIET)
@@ -8,7 +9,8 @@ if(result)
   message(FATAL_ERROR "cmake --install failed: ${result}")
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/consumer -B ${WORK_DIR}/build -G ${GENERATOR}
-                        -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix
+                        -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix "-DCMAKE_CXX_FLAGS=${COMPILE_FLAGS}"
+                        "-DCMAKE_EXE_LINKER_FLAGS=${LINK_FLAGS}"
                 RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE out)
 if(result)
   message(FATAL_ERROR "configuring the consumer failed:\n${out}")

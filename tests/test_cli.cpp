@@ -216,7 +216,12 @@ TEST_F(Cli, FailureKeepsAnExistingOutputUntouched) {
 }
 
 TEST_F(Cli, RefusesAnOutputLargerThanTheDisk) {
-  expect_failure("sample seed.csv --count 1e15 -o big.f32", 1, "big.f32: the output needs 4e+15 bytes");
+  // The job: 1e12 float32 samples (4 TB), refused before any work, with both sizes.
+  const Result r = run("sample seed.csv --count 1e12 -o big.f32");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("big.f32: the output needs 4e+12 bytes, the file system has "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" free"), std::string::npos) << r.err;
+  expect_failure("sample seed.csv --count 1e15 -o big.csv", 1, "big.csv: the output needs 4e+15 bytes or more");
   expect_no_files_but({"seed.csv"});
 }
 

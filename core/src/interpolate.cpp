@@ -284,6 +284,8 @@ namespace {
 
 Spline interpolate_as_given(const Points& points, int degree, const Boundary& boundary);
 
+constexpr double fail_miss = 1e-10;  // a relative miss of the points above this is an error
+
 // The same problem over u = (t - t_0) / (t_m - t_0): B-spline coefficients do not change under
 // an affine map of the knots, and derivative conditions of order k scale by (t_m - t_0)^k.
 // Used when t's scale is so small or large that the derivative rows over- or underflow.
@@ -300,7 +302,24 @@ Spline interpolate_normalized(const Points& points, int degree, const Boundary& 
   const Spline unit = interpolate_as_given({u, points.values, points.dimension}, degree, scaled);
   detail::Vector<double> knots(knot_count(points.t.size() - 1, degree));
   fill_knots(points.t, degree, boundary.kind == Boundary::Kind::periodic, knots);
-  return Spline(degree, points.dimension, knots, unit.coefficients(), boundary);
+  Spline spline(degree, points.dimension, knots, unit.coefficients(), boundary);
+  // The unit solve met the points over u; the knots over t round differently, so the points
+  // are checked again where the user will evaluate (the conditions' rows over t are what
+  // could not be formed, which is why this path exists).
+  std::vector<double> at_points(points.values.size());
+  spline.evaluate(points.t, at_points);
+  double largest_p = std::numeric_limits<double>::min(), worst = 0.0;
+  for (std::size_t i = 0; i < at_points.size(); ++i) {
+    largest_p = std::max(largest_p, std::abs(points.values[i]));
+    worst = std::max(worst, std::abs(at_points[i] - points.values[i]));  // NaN stays out: checked below
+    if (!std::isfinite(at_points[i])) worst = INFINITY;
+  }
+  if (!(worst / largest_p <= fail_miss)) {
+    throw Error(ErrorKind::numerical, "the interpolation system is too ill-conditioned for these points: over t's "
+                                      "scale the spline misses them by " +
+                                          format_number(worst / largest_p) + " (relative)");
+  }
+  return spline;
 }
 
 bool extreme_scale(std::span<const double> t) {
@@ -330,7 +349,7 @@ Spline interpolate_as_given(const Points& points, int degree, const Boundary& bo
   constexpr int max_refinements = 3;
   constexpr double refine = 1e-14;
   constexpr double guaranteed = 1e-12;  // what an a-priori bound must show to skip the residual
-  constexpr double fail = 1e-10;
+  constexpr double fail = fail_miss;
   const Problem problem = make_problem(points, degree, boundary);
   CollocationSystem system = build_system(problem);
   const std::size_t d = points.dimension;

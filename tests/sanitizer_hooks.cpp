@@ -1,0 +1,30 @@
+// Linked into the test programs and the CLI of the sanitizer build only (BSPLINE_SANITIZE).
+//
+// The Vulkan loader unloads the driver and the layers at vkDestroyInstance. Two things follow
+// for LeakSanitizer at exit, neither about this project's code:
+// - lavapipe keeps process-wide caches behind its own globals; once it is unmapped those
+//   globals are gone, and what they held looks leaked. Kept mapped, it is reachable again.
+// - Khronos' validation layer (Debian 12, 1.3.239) leaves cycles of its own state tracking
+//   behind when its instance is destroyed; those are reported even while it is mapped, and
+//   the one suppression below, naming only the layer's module, covers them. Mapped, the
+//   report can name the module; unmapped, no suppression could match.
+// A leak with a frame in any other module, the project's included, is still reported.
+#include <dlfcn.h>
+
+#include <initializer_list>
+
+namespace {
+
+const bool vulkan_modules_kept = [] {
+  bool kept = true;
+  for (const char* module : {"libvulkan_lvp.so", "libVkLayer_khronos_validation.so"}) {
+    kept = dlopen(module, RTLD_LAZY | RTLD_NODELETE) != nullptr && kept;  // absent: nothing to keep
+  }
+  return kept;
+}();
+
+}  // namespace
+
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libVkLayer_khronos_validation.so\n";
+}
