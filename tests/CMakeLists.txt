@@ -12,6 +12,7 @@ add_executable(bspline_tests
   test_spline.cpp
   test_io.cpp
   test_cli.cpp
+  test_malformed_jobs.cpp
   test_vulkan.cpp
   test_batch.cpp
   test_plot.cpp

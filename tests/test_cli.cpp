@@ -1,7 +1,5 @@
 // The `bspline` executable end to end: outputs, exit codes (1 bad input, 2 bad usage),
 // one-line messages, and no output file left by a failed run.
-#include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstring>
@@ -9,70 +7,13 @@
 #include <fstream>
 #include <sstream>
 
-#ifndef BSPLINE_EXE
-#error "BSPLINE_EXE must name the bspline executable"
-#endif
+#include "cli_runner.hpp"
 
-namespace fs = std::filesystem;
+using namespace cli_runner;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("bspline_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    write("seed.csv", "t,p\n0,1\n2,2\n4,2.5\n6,1.5\n8,0.5\n10,0.25\n12,0\n");
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  void write(const std::string& name, const std::string& content) const {
-    std::ofstream(path(name), std::ios::binary) << content;
-  }
-  std::string read(const std::string& name) const {
-    std::ifstream in(path(name), std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-  Result run(const std::string& arguments, const std::string& environment = "") const {
-    const std::string command =
-        "cd '" + dir_.string() + "' && " + environment + " '" BSPLINE_EXE "' " + arguments + " >out.txt 2>err.txt";
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read("out.txt"), read("err.txt")};
-  }
-  // Only out.txt, err.txt and the given inputs remain: no output, no temporary file.
-  void expect_no_files_but(std::initializer_list<std::string> keep) const {
-    for (const auto& entry : fs::directory_iterator(dir_)) {
-      const std::string name = entry.path().filename().string();
-      if (name == "out.txt" || name == "err.txt") continue;
-      EXPECT_TRUE(std::find(keep.begin(), keep.end(), name) != keep.end()) << "left behind: " << name;
-    }
-  }
-  void expect_failure(const std::string& arguments, int code, const std::string& message) const {
-    const Result r = run(arguments);
-    EXPECT_EQ(r.code, code) << arguments << "\n" << r.err;
-    EXPECT_NE(r.err.find(message), std::string::npos) << arguments << "\nstderr: " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
-  }
-
-  fs::path dir_;
-};
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::stringstream s(text);
-  for (std::string line; std::getline(s, line);) lines.push_back(line);
-  return lines;
-}
+class Cli : public CliTest {};
 
 }  // namespace
 
@@ -202,6 +143,7 @@ TEST_F(Cli, BadInputExitsOneAndWritesNothing) {
   write("bad.json", "{\"degree\": 3");
   expect_failure("sample --spline bad.json --count 5 -o out.csv", 1, "bad.json: parse error");
   expect_failure("fit missing.csv -o s.json", 1, "missing.csv: cannot open");
+  expect_failure("fit . -o s.json", 1, ".: is a folder, not a file");
   write("wide.csv", "0,1\n1,2,3\n");
   expect_failure("fit wide.csv -o s.json", 1, "wide.csv:2: expected 2 fields");
   expect_failure("sample seed.csv --count 5 -o nodir/out.csv", 1, "nodir/out.csv: cannot create");
@@ -227,13 +169,7 @@ TEST_F(Cli, RefusesAnOutputLargerThanTheDisk) {
 
 TEST_F(Cli, NpyInputAndPeriodicDefaultWrap) {
   // A closed 2-D curve as .npy: rows (t, x, y).
-  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (5, 3), }";
-  header.append(64 - (10 + header.size() + 1) % 64, ' ');
-  header += '\n';
-  std::string bytes = std::string("\x93NUMPY\x01\x00", 8) + static_cast<char>(header.size()) + '\0' + header;
-  const double rows[15] = {0, 1, 0, 1, 0, 1, 2, -1, 0, 3, 0, -1, 4, 1, 0};
-  bytes.append(reinterpret_cast<const char*>(rows), sizeof rows);
-  write("circle.npy", bytes);
+  write("circle.npy", npy_file(5, 3, {0, 1, 0, 1, 0, 1, 2, -1, 0, 3, 0, -1, 4, 1, 0}));
   const Result r = run("sample circle.npy --bc periodic --count 3 --range 1:9");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::vector<std::string> lines = lines_of(r.out);

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string_view>
@@ -19,6 +20,10 @@ Error data_error(const std::string& message) { return Error(ErrorKind::data, mes
 }  // namespace
 
 std::string read_file(const std::string& path) {
+  // A folder opens as a stream on Linux, and reports an absurd size.
+  if (std::error_code ignored; std::filesystem::is_directory(path, ignored)) {
+    throw data_error(path + ": is a folder, not a file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw data_error(path + ": cannot open: " + std::strerror(errno));
   std::string text;
