@@ -30,6 +30,9 @@ py "$here/scipy_bench.py" 1000000
 echo "== Vulkan (bench_vulkan, on the device --device auto picks; VK_DRIVER_FILES selects lavapipe)"
 "$build/bench/bench_vulkan" 100000000 ${BILLION:+--billion}
 
+echo "== batches (bench_batch: 1e4 curves x 1e3 samples in one dispatch, and the batch's CPU fit)"
+"$build/bench/bench_batch"
+
 echo "== end to end: 10,000,000 samples of an m = 1e6 natural cubic to .f32"
 py "$here/scipy_bench.py" --points 1000000 "$work/pts.npy"
 ours=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 --device cpu -o "$work/ours.f32")
