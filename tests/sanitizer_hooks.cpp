@@ -25,6 +25,4 @@ const bool vulkan_modules_kept = [] {
 
 }  // namespace
 
-extern "C" const char* __lsan_default_suppressions() {
-  return "leak:libVkLayer_khronos_validation.so\n";
-}
+extern "C" const char* __lsan_default_suppressions() { return "leak:libVkLayer_khronos_validation.so\n"; }

@@ -19,14 +19,37 @@ namespace {
 class MalformedJobs : public CliTest {};
 
 // The valid inputs the mutations start from.
-const std::string curve_csv = "# t, x, y\nt,x,y\n0,0,1\n0.5,0.4,0.9\n1.5,1,0.2\n2,1.2,-0.3\n3.25,0.8,-1\n4,0,-1.1\n5,-0.7,0\n";
+const std::string curve_csv =
+    "# t, x, y\nt,x,y\n0,0,1\n0.5,0.4,0.9\n1.5,1,0.2\n2,1.2,-0.3\n3.25,0.8,-1\n4,0,-1.1\n5,-0.7,0\n";
 const std::string at_txt = "0\n1.5\n# a comment\n\n12\n-3\n";
 const std::vector<double> npy_rows = {0, 1, 1, 3, 2, -1, 4, 0.5, 7, 2, 8, 0, 9, 1};  // (7, 2)
 
-const std::vector<std::string> strange_numbers = {
-    "nan", "-nan", "inf", "-inf", "1e309", "-1e309", "1e-320", "4.9e-324", "-0", "0", "1e300", "-1e-300",
-    "1.7976931348623157e308", "0x10", "1,2", "--", "", " ", "+", "1e", "99999999999999999999999999999",
-    "0.1.2", "\xef\xbc\x91", "1e-12", "2", "12"};
+const std::vector<std::string> strange_numbers = {"nan",
+                                                  "-nan",
+                                                  "inf",
+                                                  "-inf",
+                                                  "1e309",
+                                                  "-1e309",
+                                                  "1e-320",
+                                                  "4.9e-324",
+                                                  "-0",
+                                                  "0",
+                                                  "1e300",
+                                                  "-1e-300",
+                                                  "1.7976931348623157e308",
+                                                  "0x10",
+                                                  "1,2",
+                                                  "--",
+                                                  "",
+                                                  " ",
+                                                  "+",
+                                                  "1e",
+                                                  "99999999999999999999999999999",
+                                                  "0.1.2",
+                                                  "\xef\xbc\x91",
+                                                  "1e-12",
+                                                  "2",
+                                                  "12"};
 
 class JobGenerator {
  public:
@@ -126,7 +149,10 @@ Job make_job(JobGenerator& g, const std::string& spline_json,
              const std::function<void(const std::string&, const std::string&)>& write) {
   Job job;
   const std::size_t what = g.below(20);
-  const std::string command = what < 12 ? "sample" : what < 16 ? "fit" : what < 18 ? "plot" : g.pick({"", "bogus", "devices --x", "demo extra"});
+  const std::string command = what < 12   ? "sample"
+                              : what < 16 ? "fit"
+                              : what < 18 ? "plot"
+                                          : g.pick({"", "bogus", "devices --x", "demo extra"});
   job.arguments = command;
   // The input.
   const std::size_t input = g.below(4);
@@ -152,12 +178,13 @@ Job make_job(JobGenerator& g, const std::string& spline_json,
     if (g.chance(p)) job.arguments += " " + name + " '" + g.pick(values) + "'";
   };
   option(0.3, "--degree", {"1", "3", "5", "2", "15", "0", "16", "-1", "abc", "1e3", "3.0", ""});
-  option(0.3, "--bc", {"natural", "periodic", "L1=0 R1=0", "L1=1,0 R1=0,1", "L1=", "L1=0 L1=0", "X1=0", "L9=0 R1=0",
-                       "L1=nan R1=0", "L1=1e309 R1=0", "L1=0,0,0 R1=0", "", "natural periodic"});
+  option(0.3, "--bc",
+         {"natural", "periodic", "L1=0 R1=0", "L1=1,0 R1=0,1", "L1=", "L1=0 L1=0", "X1=0", "L9=0 R1=0", "L1=nan R1=0",
+          "L1=1e309 R1=0", "L1=0,0,0 R1=0", "", "natural periodic"});
   const bool counted = command != "sample" || g.chance(0.8);
   if (counted) {
     option(command == "sample" ? 1.0 : 0.3, "--count",
-           {"1", "2", "7", "100", "1000", "0", "-3", "2.5", "1e400", "nan", "inf", "abc", "", "1e12", "5e7x"});
+           {"1", "2", "7", "100", "1000", "0", "-3", "2.5", "1e400", "nan", "inf", "abc", "", "1e15", "5e7x"});
   }
   if (command == "sample") {
     if (!counted || g.chance(0.1)) {
@@ -170,19 +197,22 @@ Job make_job(JobGenerator& g, const std::string& spline_json,
     option(0.1, "--precision", {"f32", "f64", "f16", ""});
   }
   // Most jobs stay on the CPU (lavapipe's start-up costs 0.1 s a job); some try devices.
-  if (command == "sample") job.arguments += g.chance(0.8) ? " --device cpu" : " --device '" + g.pick({"auto", "gpu", "gpu:0", "gpu:99", "tpu", "gpu:-1"}) + "'";
+  if (command == "sample")
+    job.arguments += g.chance(0.8) ? " --device cpu"
+                                   : " --device '" + g.pick({"auto", "gpu", "gpu:0", "gpu:99", "tpu", "gpu:-1"}) + "'";
   if (g.chance(0.05)) job.arguments += " " + g.pick({"--frobnicate", "--degree", "-o", "--count 5 --count 6", "--bc"});
   if (g.chance(0.8)) {
     const std::vector<std::string> outputs =
         command == "plot" ? std::vector<std::string>{"out.png", "out.svg", "out.jpg", "out"}
-                          : std::vector<std::string>{"out.csv", "out.f32", "out.f64", "out.npy", "out.json", "out.xyz", "nodir/out.csv", "out"};
+                          : std::vector<std::string>{"out.csv",  "out.f32", "out.f64",       "out.npy",
+                                                     "out.json", "out.xyz", "nodir/out.csv", "out"};
     job.output = g.pick(outputs);
     job.arguments += " -o " + job.output;
   }
-  // 1e12 samples to stdout would be a legitimate job of hours: counts that large go to files
+  // 1e15 samples to stdout would be a legitimate job of days: counts that large go to files
   // (where they are refused for want of space).
   if (job.output.empty() || job.output.find('.') == std::string::npos) {
-    const std::size_t at = job.arguments.find("'1e12'");
+    const std::size_t at = job.arguments.find("'1e15'");
     if (at != std::string::npos) job.arguments.replace(at, 6, "'1e2'");
   }
   return job;
@@ -206,8 +236,8 @@ TEST_F(MalformedJobs, FiveHundredFromAFixedSeedFailCleanlyOrSucceedWhole) {
     ASSERT_TRUE(r.code == 0 || r.code == 1 || r.code == 2) << "exit " << r.code;
     const std::vector<std::string> lines = lines_of(r.err);
     for (const std::string& line : lines) EXPECT_EQ(line.rfind("bspline: ", 0), 0u) << line;
-    std::set<std::string> expected = {"seed.csv", "seed.json", "out.txt", "err.txt",
-                                      "in.csv", "in.npy", "in.json", "in.txt", "at.txt"};
+    std::set<std::string> expected = {"seed.csv", "seed.json", "out.txt", "err.txt", "in.csv",
+                                      "in.npy",   "in.json",   "in.txt",  "at.txt"};
     if (r.code == 0) {
       ++successes;
       if (!job.output.empty()) {
