@@ -8,7 +8,10 @@
 //   behind when its instance is destroyed; those are reported even while it is mapped, and
 //   the one suppression below, naming only the layer's module, covers them. Mapped, the
 //   report can name the module; unmapped, no suppression could match.
-// A leak with a frame in any other module, the project's included, is still reported.
+// The suppression matches any leak with a frame inside the layer, so memory of the driver's
+// that was allocated through the layer is not reported here; a Vulkan object the project
+// fails to destroy is still caught, by the validation layer itself (the tests fail on its
+// messages). Every other leak is reported.
 #include <dlfcn.h>
 
 #include <initializer_list>
