@@ -28,14 +28,6 @@ if(NOT lavapipe_icd)
   set(lavapipe_icd /usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
 endif()
 list(GET lavapipe_icd 0 lavapipe_icd)
-# Sanitizer build: Vulkan's driver and layer stay mapped for LeakSanitizer, and its one
-# suppression, for the validation layer's own teardown (see sanitizer_hooks.cpp).
-if(BSPLINE_SANITIZE)
-  add_library(bspline_sanitizer_hooks OBJECT sanitizer_hooks.cpp)
-  foreach(program bspline_tests bspline)
-    target_link_libraries(${program} PRIVATE bspline_sanitizer_hooks ${CMAKE_DL_LIBS})
-  endforeach()
-endif()
 gtest_discover_tests(bspline_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=${lavapipe_icd}")
 
 # The embedding host: links libvulkan itself (the one place that does) and calls Vulkan through
@@ -45,10 +37,16 @@ add_executable(bspline_embedding_tests test_embedding.cpp)
 target_link_libraries(bspline_embedding_tests PRIVATE bspline::core bspline::vulkan ${VULKAN_LIBRARY}
   GTest::gtest_main bspline::warnings)
 target_compile_options(bspline_embedding_tests PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-missing-field-initializers>)
-if(BSPLINE_SANITIZE)
-  target_link_libraries(bspline_embedding_tests PRIVATE bspline_sanitizer_hooks ${CMAKE_DL_LIBS})
-endif()
 gtest_discover_tests(bspline_embedding_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=${lavapipe_icd}")
+
+# Sanitizer build: Vulkan's driver and layer stay mapped for LeakSanitizer, and its one
+# suppression, for the validation layer's own teardown (see sanitizer_hooks.cpp).
+if(BSPLINE_SANITIZE)
+  add_library(bspline_sanitizer_hooks OBJECT sanitizer_hooks.cpp)
+  foreach(program bspline_tests bspline_embedding_tests bspline)
+    target_link_libraries(${program} PRIVATE bspline_sanitizer_hooks ${CMAKE_DL_LIBS})
+  endforeach()
+endif()
 
 # volk's symbols must not be visible outside the library (see host/CMakeLists.txt).
 add_test(NAME VulkanLibrary.ExportsNoVolkSymbols

@@ -18,12 +18,12 @@
 
 namespace {
 
-const bool vulkan_modules_kept = [] {
-  bool kept = true;
+// Before main, so before any instance: a module that is not installed is simply not kept.
+[[maybe_unused]] const bool vulkan_modules_kept = [] {
   for (const char* module : {"libvulkan_lvp.so", "libVkLayer_khronos_validation.so"}) {
-    kept = dlopen(module, RTLD_LAZY | RTLD_NODELETE) != nullptr && kept;  // absent: nothing to keep
+    dlopen(module, RTLD_LAZY | RTLD_NODELETE);
   }
-  return kept;
+  return true;
 }();
 
 }  // namespace

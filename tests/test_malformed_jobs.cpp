@@ -6,9 +6,9 @@
 // leave its whole output. SHOW_JOBS=1 prints each failed job with its message.
 #include <cstdint>
 #include <cstdio>
-#include <functional>
 #include <random>
 #include <set>
+#include <utility>
 
 #include "cli_runner.hpp"
 
@@ -24,32 +24,12 @@ const std::string curve_csv =
 const std::string at_txt = "0\n1.5\n# a comment\n\n12\n-3\n";
 const std::vector<double> npy_rows = {0, 1, 1, 3, 2, -1, 4, 0.5, 7, 2, 8, 0, 9, 1};  // (7, 2)
 
-const std::vector<std::string> strange_numbers = {"nan",
-                                                  "-nan",
-                                                  "inf",
-                                                  "-inf",
-                                                  "1e309",
-                                                  "-1e309",
-                                                  "1e-320",
-                                                  "4.9e-324",
-                                                  "-0",
-                                                  "0",
-                                                  "1e300",
-                                                  "-1e-300",
-                                                  "1.7976931348623157e308",
-                                                  "0x10",
-                                                  "1,2",
-                                                  "--",
-                                                  "",
-                                                  " ",
-                                                  "+",
-                                                  "1e",
-                                                  "99999999999999999999999999999",
-                                                  "0.1.2",
-                                                  "\xef\xbc\x91",
-                                                  "1e-12",
-                                                  "2",
-                                                  "12"};
+// clang-format off
+const std::vector<std::string> strange_numbers = {
+    "nan", "-nan", "inf", "-inf", "1e309", "-1e309", "1e-320", "4.9e-324", "-0", "0", "1e300", "-1e-300",
+    "1.7976931348623157e308", "0x10", "1,2", "--", "", " ", "+", "1e", "99999999999999999999999999999",
+    "0.1.2", "\xef\xbc\x91", "1e-12", "2", "12"};
+// clang-format on
 
 class JobGenerator {
  public:
@@ -137,17 +117,18 @@ class JobGenerator {
   std::mt19937_64 random_;
 };
 
-// One job: its command line and the files it may write (with their extension's check).
+// One job: its command line, the input files it reads (name, content) and its output.
 struct Job {
   std::string arguments;
+  std::vector<std::pair<std::string, std::string>> inputs;
   std::string output;  // "" when it writes to stdout (or nothing)
 };
 
 // A generated job: a subcommand, an input (mutated most of the time), options from pools of
 // good and bad values, sometimes an unknown, repeated or truncated option.
-Job make_job(JobGenerator& g, const std::string& spline_json,
-             const std::function<void(const std::string&, const std::string&)>& write) {
+Job make_job(JobGenerator& g, const std::string& spline_json) {
   Job job;
+  auto write = [&](const std::string& name, std::string content) { job.inputs.emplace_back(name, std::move(content)); };
   const std::size_t what = g.below(20);
   const std::string command = what < 12   ? "sample"
                               : what < 16 ? "fit"
@@ -224,20 +205,21 @@ TEST_F(MalformedJobs, FiveHundredFromAFixedSeedFailCleanlyOrSucceedWhole) {
   ASSERT_EQ(run("fit seed.csv -o seed.json").code, 0);
   const std::string spline_json = read("seed.json");
   JobGenerator generator(20261213);
-  auto write_input = [&](const std::string& name, const std::string& content) { write(name, content); };
   std::set<std::string> messages;
   int failures = 0, successes = 0;
   for (int index = 0; index < 500; ++index) {
-    for (const char* name : {"in.csv", "in.npy", "in.json", "in.txt", "at.txt"}) fs::remove(path(name));
-    const Job job = make_job(generator, spline_json, write_input);
+    const Job job = make_job(generator, spline_json);
+    std::set<std::string> expected = {"seed.csv", "seed.json", "out.txt", "err.txt"};
+    for (const auto& [name, content] : job.inputs) {
+      write(name, content);
+      expected.insert(name);
+    }
     // `timeout` turns a hang into exit 124; a crash shows as 128 + the signal.
     const Result r = run(job.arguments, "timeout -s KILL 60");
     SCOPED_TRACE("job " + std::to_string(index) + ": bspline " + job.arguments + "\nstderr: " + r.err);
     ASSERT_TRUE(r.code == 0 || r.code == 1 || r.code == 2) << "exit " << r.code;
     const std::vector<std::string> lines = lines_of(r.err);
     for (const std::string& line : lines) EXPECT_EQ(line.rfind("bspline: ", 0), 0u) << line;
-    std::set<std::string> expected = {"seed.csv", "seed.json", "out.txt", "err.txt", "in.csv",
-                                      "in.npy",   "in.json",   "in.txt",  "at.txt"};
     if (r.code == 0) {
       ++successes;
       if (!job.output.empty()) {
@@ -256,6 +238,7 @@ TEST_F(MalformedJobs, FiveHundredFromAFixedSeedFailCleanlyOrSucceedWhole) {
     for (const auto& entry : fs::directory_iterator(dir_)) {
       EXPECT_TRUE(expected.count(entry.path().filename().string())) << "left behind: " << entry.path().filename();
     }
+    for (const auto& [name, content] : job.inputs) fs::remove(path(name));
     if (!job.output.empty()) fs::remove(path(job.output));
     if (HasFatalFailure()) return;
   }

@@ -237,6 +237,14 @@ void unknowns_to_coefficients(const Problem& problem, std::span<const double> x,
   for (std::size_t k = 0; k < n; ++k) std::copy_n(c.data() + (m + k) % m * d, d, c.data() + (m + k) * d);
 }
 
+// The scale the point rows are measured against: max |p|, but no less than the smallest normal
+// double (subnormal points carry fewer digits than the promise).
+double points_scale(std::span<const double> values) {
+  double largest = std::numeric_limits<double>::min();
+  for (double v : values) largest = std::max(largest, std::abs(v));
+  return largest;
+}
+
 // d - A c for the spline with coefficients c, row by row (into `residual` when it is not
 // empty), and the worst relative miss: point rows against max |p|, condition rows against
 // their own magnitude. NaN if anything overflowed.
@@ -244,10 +252,8 @@ double residual(const Problem& problem, std::span<const double> knots, std::span
                 std::span<double> residual, bool include_points = true) {
   const int n = problem.degree;
   const std::size_t d = problem.points.dimension;
-  double largest_p = std::numeric_limits<double>::min();  // the scale of the point rows, if visited
-  if (include_points) {
-    for (double v : problem.points.values) largest_p = std::max(largest_p, std::abs(v));
-  }
+  const double largest_p =  // the scale of the point rows, if visited
+      include_points ? points_scale(problem.points.values) : std::numeric_limits<double>::min();
   double worst = 0.0;
   std::array<double, max_degree + 1> N;
   for_each_row(
@@ -308,9 +314,9 @@ Spline interpolate_normalized(const Points& points, int degree, const Boundary& 
   // could not be formed, which is why this path exists).
   std::vector<double> at_points(points.values.size());
   spline.evaluate(points.t, at_points);
-  double largest_p = std::numeric_limits<double>::min(), worst = 0.0;
+  const double largest_p = points_scale(points.values);
+  double worst = 0.0;
   for (std::size_t i = 0; i < at_points.size(); ++i) {
-    largest_p = std::max(largest_p, std::abs(points.values[i]));
     worst = std::max(worst, std::abs(at_points[i] - points.values[i]));  // NaN stays out: checked below
     if (!std::isfinite(at_points[i])) worst = INFINITY;
   }
@@ -372,8 +378,7 @@ Spline interpolate_as_given(const Points& points, int degree, const Boundary& bo
   const std::size_t small_system = 10000;
   if (const auto scale = solver.residual_scale(first_point, first_point + problem.intervals() + 1);
       scale && x.size() > small_system) {
-    double largest_p = std::numeric_limits<double>::min();
-    for (double v : points.values) largest_p = std::max(largest_p, std::abs(v));
+    const double largest_p = points_scale(points.values);
     double largest_x = 0.0;
     for (double v : x) largest_x = std::max(largest_x, std::isfinite(v) ? std::abs(v) : INFINITY);  // NaN fails too
     const double bound = *scale * largest_x / largest_p;
