@@ -10,7 +10,7 @@
 #include <utility>
 
 #include "bspline/banded.hpp"
-#include "singular.hpp"
+#include "bspline/detail/singular.hpp"
 
 namespace bspline {
 namespace {
@@ -98,6 +98,9 @@ BandedSolver::BandedSolver(BandedMatrix&& a, std::span<double> rhs, std::size_t 
   factor_cyclic(std::move(a));
   if (!rhs.empty()) solve(rhs, columns);
 }
+
+BandedSolver::BandedSolver(BandedLU&& factors)
+    : size_(factors.size()), band_(std::make_unique<BandedLU>(std::move(factors))) {}
 
 void BandedSolver::factor_cyclic(BandedMatrix&& a) {
   const std::size_t n = a.size();

@@ -5,6 +5,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "bspline/basis.hpp"
@@ -102,33 +103,6 @@ struct Problem {
   std::size_t size() const { return periodic ? intervals() : intervals() + static_cast<std::size_t>(degree); }
 };
 
-// One row of A c = d: the derivative `order` of the basis at t on knot span `span` (coefficients
-// span-n .. span) equals `target` (one value per dimension).
-struct Row {
-  std::size_t span;
-  double t;
-  int order;
-  const double* target;
-};
-
-// Visits the rows in system order: open systems the left conditions, the m + 1 points, the
-// right conditions (seed step 4); periodic systems the points t_0 .. t_{m-1} (t_m repeats t_0).
-template <typename Visit>
-void for_each_row(const Problem& problem, Visit&& visit, bool include_points = true) {
-  const std::size_t m = problem.intervals();
-  const auto n = static_cast<std::size_t>(problem.degree);
-  const std::size_t d = problem.points.dimension;
-  std::size_t row = 0;
-  for (const EndCondition& c : problem.left) visit(row++, Row{n, problem.points.t[0], c.order, c.value.data()});
-  const std::size_t point_rows = problem.periodic ? m : m + 1;
-  if (!include_points) row += point_rows;
-  for (std::size_t i = 0; i < point_rows && include_points; ++i) {
-    visit(row++, Row{i < m ? i + n : m + n - 1, problem.points.t[i], 0, problem.points.values.data() + i * d});
-  }
-  for (const EndCondition& c : problem.right)
-    visit(row++, Row{m + n - 1, problem.points.t[m], c.order, c.value.data()});
-}
-
 Problem make_problem(const Points& points, int degree, const Boundary& boundary) {
   validate(points, degree, boundary);
   Problem problem{points, degree, boundary.kind == Boundary::Kind::periodic, {}, {}};
@@ -156,71 +130,271 @@ void require_resolvable_knots(const Problem& problem, std::span<const double> kn
   for (std::size_t j = 1; j < knots.size(); ++j) {
     if (knots[j] - knots[j - 1] >= std::numeric_limits<double>::min()) continue;
     throw Error(ErrorKind::data, std::string(problem.periodic ? "the periodic extension of t by its period "
-                                                               : "the extension of t beyond its ends by ") +
+                                                              : "the extension of t beyond its ends by ") +
                                      format_number(problem.periodic ? t.back() - t.front() : t[1] - t[0]) +
                                      " merges two knots near " + format_number(knots[j]) +
                                      " in double precision (the intervals of t are too small for its magnitude)");
   }
 }
 
+// One row of A c = d: the derivative `order` of the basis at t on knot span `span` (coefficients
+// span-n .. span) equals `target` (one value per dimension).
+struct Row {
+  std::size_t span;
+  double t;
+  int order;
+  const double* target;
+};
+
+// Row r in system order: open systems the left conditions, the m + 1 points, the right
+// conditions (seed step 4); periodic systems the points t_0 .. t_{m-1} (t_m repeats t_0).
+inline Row row_at(const Problem& problem, std::size_t r) {
+  const std::size_t m = problem.intervals();
+  const auto n = static_cast<std::size_t>(problem.degree);
+  const std::size_t a = problem.left.size();
+  const std::size_t point_rows = problem.periodic ? m : m + 1;
+  if (r < a) return Row{n, problem.points.t[0], problem.left[r].order, problem.left[r].value.data()};
+  if (r < a + point_rows) {
+    const std::size_t i = r - a;
+    return Row{i < m ? i + n : m + n - 1, problem.points.t[i], 0,
+               problem.points.values.data() + i * problem.points.dimension};
+  }
+  const EndCondition& c = problem.right[r - a - point_rows];
+  return Row{m + n - 1, problem.points.t[m], c.order, c.value.data()};
+}
+
+// Visits the rows in system order (the point rows only if include_points).
+template <typename Visit>
+void for_each_row(const Problem& problem, Visit&& visit, bool include_points = true) {
+  const std::size_t a = problem.left.size();
+  const std::size_t points_end = problem.size() - problem.right.size();
+  for (std::size_t r = 0; r < problem.size(); ++r) {
+    if (!include_points && r >= a && r < points_end) continue;
+    visit(r, row_at(problem, r));
+  }
+}
+
+// Where the nonzeros of an open system's rows may lie: a left row of order k < n holds columns
+// 0 .. n-1 (order n: 0 .. n); point row a + i columns i .. i+n-1 (N_{i+n} vanishes at its own
+// first knot t_i, and N_{m-1} at t_m); a right row m .. m+n-1 (order n: m-1 .. m+n-1). First
+// columns are lowered to those of any later row, so that they never decrease.
+class OpenRowColumns {
+ public:
+  explicit OpenRowColumns(const Problem& problem)
+      : a_(problem.left.size()), m_(problem.intervals()), n_(static_cast<std::size_t>(problem.degree)) {
+    for (std::size_t r = 0; r < a_; ++r) left_[r] = {0, problem.left[r].order < problem.degree ? n_ - 1 : n_};
+    bottom_first_ = m_;
+    for (std::size_t k = problem.right.size(); k-- > 0;) {
+      bottom_first_ = std::min(bottom_first_, problem.right[k].order < problem.degree ? m_ : m_ - 1);
+      right_[k] = {bottom_first_, m_ + n_ - 1};
+    }
+  }
+
+  // Where point row i's column i lies among its slots (0 unless a right row of order n
+  // lowered its first column).
+  std::size_t point_offset(std::size_t i) const { return i > bottom_first_ ? i - bottom_first_ : 0; }
+
+  ColumnRange operator()(std::size_t r) const {
+    if (r < a_) return left_[r];
+    if (r <= a_ + m_) return {std::min(r - a_, bottom_first_), r - a_ + n_ - 1};
+    return right_[r - a_ - m_ - 1];
+  }
+
+ private:
+  std::size_t a_, m_, n_;
+  std::size_t bottom_first_;  // the least first column of the right rows (m if none)
+  std::array<ColumnRange, max_degree> left_{}, right_{};
+};
+
+// The knot vector of the problem (seed step 1), checked to be resolvable.
+detail::Vector<double> problem_knots(const Problem& problem);
+
+// The basis row r of the system, for Degree (> 0: a compile-time constant the loops unroll
+// on). The span reciprocals are cached between consecutive rows, which mostly share a span or
+// follow one another.
+template <int Degree>
+class RowBasis {
+ public:
+  RowBasis(const Problem& problem, std::span<const double> knots) : problem_(problem), knots_(knots) {}
+
+  // The row, with N[k] for coefficient row.span - n + k.
+  Row compute(std::size_t r, std::array<double, max_degree + 1>& N) {
+    const Row row = row_at(problem_, r);
+    compute(row.span, row.t, row.order, N);
+    return row;
+  }
+  // The basis of order `order` at t on span `span`.
+  void compute(std::size_t span, double t, int order, std::array<double, max_degree + 1>& N) {
+    const int degree = Degree > 0 ? Degree : problem_.degree;
+    update_span_reciprocals<Degree>(knots_, degree, span, cached_span_, inverse_);
+    basis_functions<Degree>(knots_, degree, span, inverse_, t, order, N);
+  }
+
+ private:
+  const Problem& problem_;
+  std::span<const double> knots_;
+  SpanReciprocals inverse_{};
+  std::size_t cached_span_ = std::numeric_limits<std::size_t>::max() - 1;
+};
+
+// The reciprocals 1 / (l_{i+p} - l_i) of a block of consecutive spans, level by level. One
+// loop of divisions per block (which the compiler vectorizes) instead of a few scalar ones per
+// row, and no value handed from row to row through memory (the stores and wider loads of a
+// per-row cache stall the processor). Same operands, so the same values as SpanReciprocals.
+template <int Degree>
+class ReciprocalTable {
+ public:
+  // Level p's reciprocals for span j (see basis_functions_with), j <= last_span; refills the
+  // table when j is outside it.
+  auto levels(std::span<const double> knots, int degree, std::size_t j, std::size_t last_span) {
+    if (j < first_ || j >= end_) refill(knots, degree, j, last_span);
+    const std::size_t offset = j - first_ + static_cast<std::size_t>(degree);
+    return [this, offset](int p) {
+      return table_.data() + static_cast<std::size_t>(p - 1) * stride + offset - static_cast<std::size_t>(p);
+    };
+  }
+
+ private:
+  static constexpr std::size_t block = 64;
+  static constexpr std::size_t stride = block + max_degree;
+
+  // Row p-1, entry q: 1 / (l_{i+p} - l_i) for i = first - n + 1 + q, the spans first .. end-1.
+  void refill(std::span<const double> knots, int runtime_degree, std::size_t j, std::size_t last_span) {
+    const int degree = Degree > 0 ? Degree : runtime_degree;
+    const auto n = static_cast<std::size_t>(degree);
+    first_ = j;
+    end_ = std::min(j + block, last_span + 1);
+    const std::size_t count = end_ - first_ + n - 1;
+    const double* lambda = knots.data() + first_ - n + 1;
+    for (int p = 1; p <= degree; ++p) {
+      double* row = table_.data() + static_cast<std::size_t>(p - 1) * stride;
+      for (std::size_t q = 0; q < count; ++q) row[q] = 1.0 / (lambda[q + static_cast<std::size_t>(p)] - lambda[q]);
+    }
+  }
+
+  std::array<double, max_degree * stride> table_;
+  std::size_t first_ = 1, end_ = 0;
+};
+
+Error overflow_error(std::size_t r, double t) {
+  // Only a basis that broke down (overflow in a derivative row) puts a nonzero off its columns.
+  return Error(ErrorKind::numerical, "the interpolation system overflows at row " + std::to_string(r) +
+                                         " (t = " + format_number(t) +
+                                         "): the spacing of t is too small "
+                                         "for this degree and these end conditions");
+}
+
+// The rows of an open system, as BandedLU builds them (see BandedRows).
+template <int Degree>
+class OpenRows {
+ public:
+  OpenRows(const Problem& problem, std::span<const double> knots)
+      : problem_(problem), knots_(knots), columns_(problem), basis_(problem, knots) {}
+
+  std::size_t size() const { return problem_.size(); }
+  ColumnRange columns(std::size_t r) const { return columns_(r); }
+  void fill(std::size_t r, std::span<double> entries, std::span<double> rhs) {
+    const std::size_t i = r - problem_.left.size();
+    if (r < problem_.left.size() || i >= problem_.intervals()) [[unlikely]] {
+      fill_end_row(r, entries, rhs);
+      return;
+    }
+    // Point row i < m, the bulk: span i + n, t_i its first knot, where N_{i+n} vanishes.
+    const std::size_t n = degree();
+    const std::size_t m = problem_.intervals();
+    const auto levels = reciprocals_.levels(knots_, static_cast<int>(n), i + n, m - 1 + n);
+    const std::size_t offset = columns_.point_offset(i);
+    // Straight into the row's slots where N_{i+n}'s (zero) slot exists: a copy through a
+    // local array would store values one by one and load them in pairs, which stalls.
+    std::array<double, max_degree + 1> N;
+    const bool direct = offset + n < entries.size();
+    const std::span<double> out = direct ? entries.subspan(offset, n + 1) : std::span<double>(N);
+    basis_functions_with<Degree>(knots_, static_cast<int>(n), i + n, levels, problem_.points.t[i], 0, out);
+    if (out[n] != 0.0) throw overflow_error(r, problem_.points.t[i]);  // NaN: the basis broke down
+    if (!direct) std::copy_n(N.data(), n, entries.data() + offset);
+    std::copy_n(problem_.points.values.data() + i * problem_.points.dimension, rhs.size(), rhs.data());
+  }
+
+ private:
+  std::size_t degree() const { return static_cast<std::size_t>(Degree > 0 ? Degree : problem_.degree); }
+
+  // The condition rows and the last point row, off the hot path.
+  [[gnu::noinline]] void fill_end_row(std::size_t r, std::span<double> entries, std::span<double> rhs) {
+    std::array<double, max_degree + 1> N;
+    const Row row = basis_.compute(r, N);
+    const ColumnRange range = columns(r);
+    const std::size_t first_coefficient = row.span - degree();
+    for (std::size_t k = 0; k <= degree(); ++k) {
+      const double value = N[k];
+      if (value == 0.0) continue;  // the structural zeros are exact and lie outside the columns
+      const std::size_t column = first_coefficient + k;
+      if (column < range.first || column > range.last) throw overflow_error(r, row.t);
+      entries[column - range.first] = value;
+    }
+    std::copy(row.target, row.target + rhs.size(), rhs.begin());
+  }
+
+  const Problem& problem_;
+  std::span<const double> knots_;
+  OpenRowColumns columns_;
+  RowBasis<Degree> basis_;               // the condition rows and the last point row
+  ReciprocalTable<Degree> reciprocals_;  // the other point rows
+};
+
+detail::Vector<double> problem_knots(const Problem& problem) {
+  detail::Vector<double> knots(knot_count(problem.intervals(), problem.degree));
+  fill_knots(problem.points.t, problem.degree, problem.periodic, knots);
+  require_resolvable_knots(problem, knots);
+  return knots;
+}
+
 CollocationSystem build_system(const Problem& problem) {
   const int n = problem.degree;
   const std::size_t d = problem.points.dimension;
-  const std::size_t a = problem.left.size();
-  int lower = 0;
-  int upper = 0;
-  if (problem.periodic) {
-    lower = periodic_shift(n);
-    upper = n - 1 - lower;
-  } else {
-    // Band widths from the rows' nonzero columns: point row a + i holds columns i .. i+n-1
-    // (N_{i+n} vanishes at its own first knot t_i); a left row of order k < n columns 0..n-1
-    // (order n: 0..n); a right row columns m..m+n-1 (order n: m-1..m+n-1).
-    lower = static_cast<int>(a);
-    upper = n - 1 - static_cast<int>(a);
-    for (std::size_t r = 0; r < a; ++r) {
-      lower = std::max(lower, static_cast<int>(r));
-      upper = std::max(upper, (problem.left[r].order < n ? n - 1 : n) - static_cast<int>(r));
-    }
-    for (std::size_t k = 0; k < problem.right.size(); ++k) {
-      lower = std::max(lower, static_cast<int>(a + 1 + k) + (problem.right[k].order < n ? 0 : 1));
+  const std::size_t size = problem.size();
+  int lower = periodic_shift(n);
+  int upper = n - 1 - lower;
+  if (!problem.periodic) {
+    lower = upper = 0;
+    const OpenRowColumns columns(problem);
+    for (std::size_t r = 0; r < size; ++r) {
+      const ColumnRange range = columns(r);
+      lower = std::max(lower, static_cast<int>(r - range.first));
+      upper = std::max(upper, static_cast<int>(range.last) - static_cast<int>(r));
     }
   }
-  const std::size_t size = problem.size();
-  detail::Vector<double> knots(knot_count(problem.intervals(), n));
-  fill_knots(problem.points.t, n, problem.periodic, knots);
-  require_resolvable_knots(problem, knots);
-  CollocationSystem system{std::move(knots), BandedMatrix(size, lower, upper, problem.periodic),
+  CollocationSystem system{problem_knots(problem), BandedMatrix(size, lower, upper, problem.periodic),
                            detail::Vector<double>(size * d),
                            problem.periodic ? static_cast<std::size_t>(periodic_shift(n)) : 0};
   with_fixed_degree(n, [&]<int Degree>() {
-    std::array<double, max_degree + 1> N;
-    SpanReciprocals inverse{};
-    std::size_t cached_span = system.knots.size();
-    const int degree = Degree > 0 ? Degree : n;  // a constant the loops below unroll on
-    for_each_row(problem, [&](std::size_t row, const Row& r) {
-      update_span_reciprocals<Degree>(system.knots, degree, r.span, cached_span, inverse);
-      basis_functions<Degree>(system.knots, degree, r.span, inverse, r.t, r.order, N);
-      // N[k] multiplies coefficient span - n + k: periodic, unknown (row + k - s) mod m (row's
-      // band offset k - s); open, unknown span - n + k (offset span - n + k - row).
-      const int first_offset =
-          problem.periodic ? -periodic_shift(degree)
-                           : static_cast<int>(static_cast<std::ptrdiff_t>(r.span - static_cast<std::size_t>(degree)) -
-                                              static_cast<std::ptrdiff_t>(row));
-      for (int k = 0; k <= degree; ++k) {
-        const double value = N[static_cast<std::size_t>(k)];
-        if (value == 0.0) continue;  // the structural zeros are exact and lie outside the band
-        const int offset = first_offset + k;
-        if (offset < -system.matrix.lower() || offset > system.matrix.upper()) {
-          // Only a basis that broke down (overflow in a derivative row) lands here.
-          throw Error(ErrorKind::numerical, "the interpolation system overflows at row " + std::to_string(row) +
-                                                " (t = " + format_number(r.t) + "): the spacing of t is too small "
-                                                "for this degree and these end conditions");
+    const int degree = Degree > 0 ? Degree : n;
+    std::span<double> rhs(system.rhs);
+    if (!problem.periodic) {
+      OpenRows<Degree> rows(problem, system.knots);
+      std::array<double, 2 * max_degree + 2> entries;
+      for (std::size_t r = 0; r < size; ++r) {
+        const ColumnRange range = rows.columns(r);
+        entries.fill(0.0);
+        rows.fill(r, entries, rhs.subspan(r * d, d));
+        for (std::size_t c = range.first; c <= range.last; ++c) {
+          system.matrix.at(r, static_cast<int>(c) - static_cast<int>(r)) = entries[c - range.first];
         }
-        system.matrix.at(row, offset) = value;
       }
-      std::copy_n(r.target, d, system.rhs.data() + row * d);
-    });
+      return;
+    }
+    // Periodic: N[k] multiplies unknown (row + k - s) mod m, the row's band offset k - s.
+    RowBasis<Degree> basis(problem, system.knots);
+    std::array<double, max_degree + 1> N;
+    for (std::size_t r = 0; r < size; ++r) {
+      const Row row = basis.compute(r, N);
+      for (int k = 0; k <= degree; ++k) {
+        if (N[static_cast<std::size_t>(k)] == 0.0) continue;
+        const int offset = k - periodic_shift(degree);
+        if (offset < -lower || offset > upper) throw overflow_error(r, row.t);
+        system.matrix.at(r, offset) = N[static_cast<std::size_t>(k)];
+      }
+      std::copy_n(row.target, d, rhs.data() + r * d);
+    }
   });
   return system;
 }
@@ -321,9 +495,10 @@ Spline interpolate_normalized(const Points& points, int degree, const Boundary& 
     if (!std::isfinite(at_points[i])) worst = INFINITY;
   }
   if (!(worst / largest_p <= fail_miss)) {
-    throw Error(ErrorKind::numerical, "the interpolation system is too ill-conditioned for these points: over t's "
-                                      "scale the spline misses them by " +
-                                          format_number(worst / largest_p) + " (relative)");
+    throw Error(ErrorKind::numerical,
+                "the interpolation system is too ill-conditioned for these points: over t's "
+                "scale the spline misses them by " +
+                    format_number(worst / largest_p) + " (relative)");
   }
   return spline;
 }
@@ -357,10 +532,26 @@ Spline interpolate_as_given(const Points& points, int degree, const Boundary& bo
   constexpr double guaranteed = 1e-12;  // what an a-priori bound must show to skip the residual
   constexpr double fail = fail_miss;
   const Problem problem = make_problem(points, degree, boundary);
-  CollocationSystem system = build_system(problem);
   const std::size_t d = points.dimension;
-  detail::Vector<double> x = std::move(system.rhs);
-  const BandedSolver solver(std::move(system.matrix), x, d);  // x is solved on the way
+  // Open systems are built row by row inside the elimination; periodic ones are cyclic and
+  // assembled first. Either way x is solved on the way.
+  detail::Vector<double> knots;
+  detail::Vector<double> x;
+  std::optional<BandedSolver> factored;
+  if (problem.periodic) {
+    CollocationSystem system = build_system(problem);
+    knots = std::move(system.knots);
+    x = std::move(system.rhs);
+    factored.emplace(std::move(system.matrix), x, d);
+  } else {
+    knots = problem_knots(problem);
+    x.resize(problem.size() * d);
+    with_fixed_degree(degree, [&]<int Degree>() {
+      OpenRows<Degree> rows(problem, knots);
+      factored.emplace(BandedLU::from_rows(rows, x, d));
+    });
+  }
+  const BandedSolver& solver = *factored;
   // Open systems solve for the coefficients themselves; periodic ones for a shifted subset.
   detail::Vector<double> periodic_coefficients;
   auto coefficients_of = [&](const detail::Vector<double>& unknowns,
@@ -382,21 +573,21 @@ Spline interpolate_as_given(const Points& points, int degree, const Boundary& bo
     double largest_x = 0.0;
     for (double v : x) largest_x = std::max(largest_x, std::isfinite(v) ? std::abs(v) : INFINITY);  // NaN fails too
     const double bound = *scale * largest_x / largest_p;
-    const double condition_miss = residual(problem, system.knots, x, {}, false);
+    const double condition_miss = residual(problem, knots, x, {}, false);
     certified = bound <= guaranteed && condition_miss <= refine;
     if (certified) miss = std::max(bound, condition_miss);
   }
-  if (std::isnan(miss)) miss = residual(problem, system.knots, coefficients_of(x, periodic_coefficients), {});
+  if (std::isnan(miss)) miss = residual(problem, knots, coefficients_of(x, periodic_coefficients), {});
   detail::Vector<double> correction;
   for (int step = 0;
        !certified && step < max_refinements && (!(miss <= refine) || (step == 0 && x.size() <= small_system)); ++step) {
     correction.resize(x.size());
-    residual(problem, system.knots, coefficients_of(x, periodic_coefficients), correction);
+    residual(problem, knots, coefficients_of(x, periodic_coefficients), correction);
     solver.solve(correction, d);
     detail::Vector<double> refined = x;
     for (std::size_t i = 0; i < x.size(); ++i) refined[i] += correction[i];
     detail::Vector<double> refined_storage;
-    const double refined_miss = residual(problem, system.knots, coefficients_of(refined, refined_storage), {});
+    const double refined_miss = residual(problem, knots, coefficients_of(refined, refined_storage), {});
     if (!(refined_miss < miss) && !std::isnan(miss)) break;  // no longer improving
     x = std::move(refined);
     miss = refined_miss;
@@ -413,7 +604,7 @@ Spline interpolate_as_given(const Points& points, int degree, const Boundary& bo
                                            : ""));
   }
   if (problem.periodic) coefficients_of(x, periodic_coefficients);
-  return Spline(degree, d, std::move(system.knots), problem.periodic ? std::move(periodic_coefficients) : std::move(x),
+  return Spline(degree, d, std::move(knots), problem.periodic ? std::move(periodic_coefficients) : std::move(x),
                 boundary);
 }
 

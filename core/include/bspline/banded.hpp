@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cassert>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -44,7 +45,6 @@ class BandedMatrix {
   std::vector<double> to_dense() const;
 
  private:
-  friend class BandedLU;
   std::size_t size_;
   int lower_, upper_;
   bool cyclic_;
@@ -52,16 +52,58 @@ class BandedMatrix {
   detail::ZeroedArray data_;
 };
 
-// LU factors of a (non-cyclic) banded matrix, partial pivoting within the band.
+// The columns [first, last] of a row that may hold nonzeros.
+struct ColumnRange {
+  std::size_t first = 0, last = 0;
+};
+
+// A square system handed to BandedLU one row at a time, in order, as the elimination reaches
+// it (so each row is built while it is in cache, and no full matrix is stored first):
+//   size()            the number of rows (= columns);
+//   columns(row)      where row's nonzeros may lie: first <= row, first nondecreasing in row;
+//   fill(row, entries, rhs)   writes A(row, c) into entries[c - columns(row).first] (the rest
+//                     of entries is zero and stays so) and the row's right-hand side into rhs
+//                     (`columns` values; empty when there is none).
+template <typename Rows>
+concept BandedRows = requires(Rows& rows, const Rows& view, std::size_t row, std::span<double> values) {
+  { view.size() } -> std::convertible_to<std::size_t>;
+  { view.columns(row) } -> std::same_as<ColumnRange>;
+  rows.fill(row, values, values);
+};
+
+namespace detail {
+// What BandedLU keeps of row r besides its slots (one small record: one pass over memory).
+// Bit-fields rather than bytes: stores of a character type could alias the matrix's doubles,
+// and the elimination would reload them after each.
+struct BandedRowInfo {
+  std::int16_t exponent = 0;    // row r of A was multiplied by 2^-exponent (equilibration)
+  std::uint16_t lead : 8 = 0;   // row r's first stored column is r - lead
+  std::uint16_t pivot : 8 = 0;  // step r swapped row r with row r + pivot
+};
+struct BandedFactors;
+}  // namespace detail
+
+// LU factors of a (non-cyclic) banded matrix, partial pivoting within the band. The storage
+// follows the rows' own extents rather than one band width for all: row r keeps the columns
+// from its first nonzero on, as far as pivoting can carry fill. A collocation matrix whose end
+// rows are wider than its interior (natural cubic: 5 columns at the ends, 3 inside) so costs
+// what its interior needs.
 class BandedLU {
  public:
-  // Factors in place, taking over the matrix storage. With a right-hand side (size() rows of
-  // `columns` values), also solves A x = rhs on the way: its forward substitution rides along
-  // the elimination, off the elimination's dependency chain.
+  // Factors a BandedMatrix (its rows taken as columns row - lower .. row + upper). With a
+  // right-hand side (size() rows of `columns` values), also solves A x = rhs on the way: its
+  // forward substitution rides along the elimination, off the elimination's dependency chain.
   // Throws Error(numerical) when a pivot is zero or negligible against the matrix's scale.
   explicit BandedLU(BandedMatrix&& matrix, std::span<double> rhs = {}, std::size_t columns = 1);
 
-  std::size_t size() const noexcept { return a_.size_; }
+  // The same for rows produced on demand (see BandedRows), solving for rhs when it is not
+  // empty; each row's right-hand side is written into rhs by rows.fill(). Defined in
+  // bspline/detail/banded_factor.hpp. Precondition (asserted): each row's nonzeros within 255
+  // columns left of the diagonal.
+  template <BandedRows Rows>
+  static BandedLU from_rows(Rows& rows, std::span<double> rhs = {}, std::size_t columns = 1);
+
+  std::size_t size() const noexcept { return size_; }
   // Overwrites rhs (size() rows of `columns` values, row-major) with the solution.
   void solve(std::span<double> rhs, std::size_t columns) const;
 
@@ -72,15 +114,22 @@ class BandedLU {
   double residual_scale(std::size_t first_row, std::size_t last_row) const;
 
  private:
-  template <int FixedLower, int FixedUpper, typename Substitution>
-  void factor(const Substitution* substitution);
+  BandedLU() = default;
+  detail::BandedFactors factors() const;
+  template <typename Rows, typename Substitution>
+  void factor(Rows& rows, Substitution* substitution);
+  // Step k of the elimination: pivot, swap, and eliminate column k from the `below` rows under
+  // row k, over the `right` columns right of the diagonal (fixed > 0: unrolled).
+  template <std::size_t FixedBelow, std::size_t FixedRight>
+  void eliminate(std::size_t k, std::size_t below, std::size_t right, double negligible, double& growth);
 
-  BandedMatrix a_;
-  // a_ holds L below the diagonal, U above it and 1 / U(k, k) on it.
-  detail::Vector<std::uint8_t> pivot_;         // row swapped with row k is k + pivot_[k] (<= lower)
-  detail::Vector<std::int16_t> row_exponent_;  // row i of A was multiplied by 2^-row_exponent_[i]
-  double growth_ = 0.0;                        // max |U(i, j)| of the equilibrated matrix
-  detail::Vector<double> inverse_bound_;       // |M^-1| 1, from the first solve (see residual_scale)
+  std::size_t size_ = 0;
+  std::size_t width_ = 0;  // slots per row: row r holds columns r - lead .. r - lead + width_ - 1
+  // After factoring: L(r, c) for c < r, U(r, c) for c > r and 1 / U(r, r) in row r's slots.
+  detail::ZeroedArray data_;
+  detail::Vector<detail::BandedRowInfo> info_;  // per row: its lead, pivot and exponent
+  double growth_ = 0.0;                         // max |U(i, j)| of the equilibrated matrix
+  detail::Vector<double> inverse_bound_;        // |M^-1| 1, from the first solve (see residual_scale)
 };
 
 // Factors a banded or cyclic matrix once and solves A x = b for any number of right-hand
@@ -89,6 +138,8 @@ class BandedSolver {
  public:
   // Factors; with a right-hand side, also solves A x = rhs (in place) on the way.
   explicit BandedSolver(BandedMatrix&& matrix, std::span<double> rhs = {}, std::size_t columns = 1);
+  // A plain band already factored.
+  explicit BandedSolver(BandedLU&& factors);
   BandedSolver(BandedSolver&&) noexcept;
   BandedSolver& operator=(BandedSolver&&) noexcept;
   ~BandedSolver();
@@ -112,3 +163,5 @@ class BandedSolver {
 void solve_banded(BandedMatrix&& matrix, std::span<double> rhs, std::size_t columns);
 
 }  // namespace bspline
+
+#include "bspline/detail/banded_factor.hpp"  // BandedLU::from_rows

@@ -78,12 +78,14 @@ inline void update_span_reciprocals(std::span<const double> knots, int runtime_d
 //   D N_i^p = p (D N_i^{p-1} / (l_{i+p} - l_i) - D N_{i+1}^{p-1} / (l_{i+p+1} - l_{i+1})).
 // t may lie outside [l_j, l_{j+1}): the result then continues that span's polynomial piece.
 // Orders above n give zeros. No allocation.
+// `level(p)` points at level p's reciprocals (the p values of SpanReciprocals' level p), so
+// they may come from a table shared by many spans (see the fit's point rows).
 // Preconditions (asserted): 0 <= degree <= max_degree, order >= 0, span >= degree,
 // span + degree + 1 < knots.size(), out.size() >= degree + 1, distinct knots where divided by.
 // FixedDegree > 0 (equal to degree) lets the compiler unroll the loops; the arithmetic is the same.
-template <int FixedDegree = 0>
-inline void basis_functions(std::span<const double> knots, int runtime_degree, std::size_t span,
-                            const SpanReciprocals& inverse, double t, int order, std::span<double> out) {
+template <int FixedDegree = 0, typename Levels>
+inline void basis_functions_with(std::span<const double> knots, int runtime_degree, std::size_t span,
+                                 const Levels& level_of, double t, int order, std::span<double> out) {
   const int degree = FixedDegree > 0 ? FixedDegree : runtime_degree;
   assert(degree == runtime_degree && degree >= 0 && degree <= max_degree && order >= 0);
   assert(span >= static_cast<std::size_t>(degree) && span + degree + 1 < knots.size());
@@ -96,8 +98,8 @@ inline void basis_functions(std::span<const double> knots, int runtime_degree, s
   }
   N[0] = 1.0;
   const int value_levels = degree - order;
-  const double* level = inverse.data();
-  for (int p = 1; p <= degree; level += p, ++p) {
+  for (int p = 1; p <= degree; ++p) {
+    const double* level = level_of(p);
     // N[r] holds N_{j-p+1+r}^{p-1}, whose support is [lambda[r+1-p], lambda[r+1]).
     double saved = 0.0;
     if (p <= value_levels) {
@@ -115,6 +117,14 @@ inline void basis_functions(std::span<const double> knots, int runtime_degree, s
     }
     N[p] = saved;
   }
+}
+
+// The same with the span's reciprocals in a SpanReciprocals.
+template <int FixedDegree = 0>
+inline void basis_functions(std::span<const double> knots, int runtime_degree, std::size_t span,
+                            const SpanReciprocals& inverse, double t, int order, std::span<double> out) {
+  const auto level_of = [&](int p) { return inverse.data() + static_cast<std::size_t>(p * (p - 1) / 2); };
+  basis_functions_with<FixedDegree>(knots, runtime_degree, span, level_of, t, order, out);
 }
 
 // The same for a one-off evaluation: computes the span's reciprocals first.

@@ -1,0 +1,263 @@
+// Internal: the banded LU itself (BandedLU::from_rows) and the substitution steps that
+// solve() shares with it. A template so that the rows of a fit are built inside the
+// elimination loop (see BandedRows in bspline/banded.hpp).
+//
+// Storage: row r's slot s holds column r - lead(r) + s, s < width. Partial pivoting at step k
+// picks among the active rows k .. K(k) (those whose first column is <= k; a contiguous range
+// since first columns do not decrease), and the pivot row's fill reaches at most the last
+// column of any active row, so width = max over k of (that envelope - first(k) + 1) holds
+// every entry the elimination produces, and a row swap never leaves either row's slots.
+#pragma once
+
+#include <algorithm>
+#include <bit>
+#include <cassert>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <span>
+
+#include "bspline/banded.hpp"
+#include "bspline/detail/singular.hpp"
+
+namespace bspline::detail {
+
+// 2^e, exactly, for the exponents of row equilibration.
+inline double power_of_two(int e) {
+  if (e > -1022 && e < 1023) return std::bit_cast<double>(static_cast<std::uint64_t>(e + 1023) << 52);
+  return std::ldexp(1.0, e);
+}
+
+// e with x = f 2^e, f in [0.5, 1) (std::frexp's exponent); 0 for 0.
+inline int binary_exponent(double x) {
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  const int biased = static_cast<int>((bits >> 52) & 0x7ff);
+  if (biased != 0 && biased != 0x7ff) return biased - 1022;
+  int e = 0;
+  std::frexp(x, &e);
+  return e;
+}
+
+// The factors' layout, as the substitution steps read it.
+struct BandedFactors {
+  const double* data;
+  std::size_t n, w;
+  const BandedRowInfo* info;
+
+  // L(k + i, k), i >= 1, as stored in row k + i.
+  double lower(std::size_t k, std::size_t i) const { return data[(k + i) * w + info[k + i].lead - i]; }
+  // u[o] = U(k, k + o) for o = 1 .. right(k); u[0] = 1 / U(k, k).
+  const double* upper(std::size_t k) const { return data + k * w + info[k].lead; }
+  std::size_t right(std::size_t k) const { return std::min(n - 1 - k, w - 1 - info[k].lead); }
+  // Whether row r takes part in step k (its first column is at most k).
+  bool active(std::size_t r, std::size_t k) const { return r - info[r].lead <= k; }
+};
+
+// Forward and back substitution with the factors, shared by solve() and by the
+// factorization, which eliminates its first right-hand side as it goes. FixedColumns > 0 lets
+// the compiler unroll the common one-column case. Forward steps are taken in order 0, 1, ...
+template <std::size_t FixedColumns>
+struct Substitution {
+  BandedFactors f;
+  double* b;
+  std::size_t runtime_columns;
+  double* z = nullptr;         // when set, back() also accumulates |M^-1| 1 (see residual_scale) here
+  std::size_t active_end = 0;  // rows below it have had their right-hand side equilibrated
+
+  std::size_t columns() const { return FixedColumns > 0 ? FixedColumns : runtime_columns; }
+
+  // Row r's right-hand side is equilibrated like row r of A, before the first step using it.
+  void equilibrate(std::size_t r) const {
+    if (f.info[r].exponent == 0) return;
+    const double factor = power_of_two(-f.info[r].exponent);
+    for (std::size_t j = 0; j < columns(); ++j) b[r * columns() + j] *= factor;
+  }
+
+  // Step k of forward substitution: needs pivot[k] and the multipliers of column k.
+  void forward_step(std::size_t k) {
+    const std::size_t c = columns();
+    while (active_end < f.n && f.active(active_end, k)) equilibrate(active_end++);
+    const std::size_t p = k + f.info[k].pivot;
+    if (p != k) std::swap_ranges(b + k * c, b + (k + 1) * c, b + p * c);
+    const double* bk = b + k * c;
+    for (std::size_t i = 1; k + i < active_end; ++i) {
+      const double l = f.lower(k, i);
+      double* br = b + (k + i) * c;
+      for (std::size_t j = 0; j < c; ++j) br[j] -= l * bk[j];
+    }
+  }
+
+  // Step k of z = |M^-1| 1 (A = M^-1 U, M = L_{n-1} P_{n-1} ... L_0 P_0), taken from the last
+  // step to the first: |L_k^-1| then P_k. z[k] is still 1 here (later steps touch rows > k).
+  // `last` is the last row active at step k, kept by the caller as k decreases.
+  static void accumulate_inverse_bound(const BandedFactors& f, std::size_t k, std::size_t& last, double* z) {
+    while (last > k && !f.active(last, k)) --last;
+    for (std::size_t i = 1; k + i <= last; ++i) z[k + i] += std::abs(f.lower(k, i));
+    const std::size_t p = k + f.info[k].pivot;
+    if (p != k) std::swap(z[k], z[p]);
+  }
+
+  // Back substitution sums the far terms first and x_{k+1} last: only that last step lies on
+  // the row-to-row dependency chain, which is what bounds the speed here.
+  void back() const {
+    const std::size_t c = columns();
+    std::size_t last = f.n - 1;
+    for (std::size_t k = f.n; k-- > 0;) {
+      const double* u = f.upper(k);
+      const std::size_t right = f.right(k);
+      if (z != nullptr) accumulate_inverse_bound(f, k, last, z);
+      double* bk = b + k * c;
+      for (std::size_t j = 0; j < c; ++j) {
+        double sum = bk[j];
+        for (std::size_t o = right; o >= 2; --o) sum -= u[o] * b[(k + o) * c + j];
+        if (right >= 1) sum -= u[1] * b[(k + 1) * c + j];
+        bk[j] = sum * u[0];
+      }
+    }
+  }
+};
+
+// Runs f with the Substitution for these columns (unrolled for one).
+template <typename F>
+void with_substitution(const BandedFactors& factors, double* b, std::size_t columns, F&& f) {
+  if (columns == 1) {
+    f(Substitution<1>{factors, b, 1});
+  } else {
+    f(Substitution<0>{factors, b, columns});
+  }
+}
+
+}  // namespace bspline::detail
+
+namespace bspline {
+
+inline detail::BandedFactors BandedLU::factors() const { return {data_.data(), size_, width_, info_.data()}; }
+
+template <BandedRows Rows>
+BandedLU BandedLU::from_rows(Rows& rows, std::span<double> rhs, std::size_t columns) {
+  BandedLU lu;
+  const std::size_t n = rows.size();
+  assert(rhs.empty() || rhs.size() == n * columns);
+  lu.size_ = n;
+  lu.info_.resize(n);
+  // The layout from the rows' extents alone (see the top of this file), in one pass: row r's
+  // last column counts for every step from its first column f(r) on, and weighs most at step
+  // f(r), whose own first column f(f(r)) is the smallest of those steps'.
+  std::size_t width = 1;
+  std::size_t previous_first = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    const ColumnRange range = rows.columns(r);
+    if (range.first > r) throw singular_error(r, n);  // no row left to pivot on column r
+    assert(range.first >= previous_first && range.last < n && r - range.first <= 255);
+    previous_first = range.first;
+    lu.info_[r].lead = static_cast<std::uint8_t>(r - range.first);
+    const std::size_t first_of_first = range.first - lu.info_[range.first].lead;
+    width = std::max({width, r - range.first + 1, range.last - first_of_first + 1});
+  }
+  (void)previous_first;  // read by the assertion only
+  lu.width_ = width;
+  lu.data_ = detail::ZeroedArray(n * width);
+  detail::with_substitution(lu.factors(), rhs.data(), columns, [&](auto substitution) {
+    if (!rhs.empty()) {  // the residual bound's pass rides along the first solve
+      lu.inverse_bound_.assign(n, 1.0);
+      substitution.z = lu.inverse_bound_.data();
+    }
+    lu.factor(rows, rhs.empty() ? nullptr : &substitution);
+  });
+  return lu;
+}
+
+template <typename Rows, typename Substitution>
+void BandedLU::factor(Rows& rows, Substitution* substitution) {
+  const std::size_t n = size_;
+  const std::size_t w = width_;
+  double* data = data_.data();
+  detail::BandedRowInfo* info = info_.data();
+  const detail::BandedFactors f = factors();
+  double growth = 0.0;  // a local: the stores into data could otherwise alias a member
+  // Row r is built, then equilibrated by a power of two (exact, so it changes no digit of the
+  // result, only which rows pivoting prefers and what counts as negligible: each row's largest
+  // entry lands in [0.5, 1); derivative rows of close knots are large without it), just
+  // before the first step that uses it, while it is in cache.
+  const std::size_t columns = substitution != nullptr ? substitution->columns() : 0;
+  auto build = [&](std::size_t r) {
+    double* row = data + r * w;
+    double* rhs = substitution != nullptr ? substitution->b + r * columns : nullptr;
+    rows.fill(r, std::span<double>(row, w), std::span<double>(rhs, columns));
+    double largest = 0.0;
+    for (std::size_t s = 0; s < w; ++s) largest = std::max(largest, std::abs(row[s]));
+    const int exponent = detail::binary_exponent(largest);
+    info[r].exponent = static_cast<std::int16_t>(exponent);
+    if (exponent == 0) return;
+    const double factor = detail::power_of_two(-exponent);
+    for (std::size_t s = 0; s < w; ++s) row[s] *= factor;
+  };
+  const double negligible = singular_threshold(1.0, w);
+  // Rows are built a few steps ahead of the elimination, after each step in program order:
+  // building is independent work that the processor overlaps with the elimination's
+  // dependency chain (a division per step), and placed after the step it does not delay the
+  // chain's division behind its own (the divider is shared). A row is still in cache when
+  // the elimination reaches it.
+  constexpr std::size_t lookahead = 8;
+  std::size_t built = 0;
+  std::size_t active_end = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    while (active_end < n && f.active(active_end, k)) ++active_end;
+    while (built < active_end) build(built++);
+    const std::size_t below = active_end - 1 - k;
+    const std::size_t right = f.right(k);
+    // The interior of interpolation systems repeats one shape (natural cubic: one row below,
+    // two columns right; quintic: two and four): unrolled for those.
+    if (below == 1 && right == 2) {
+      eliminate<1, 2>(k, 1, 2, negligible, growth);
+    } else if (below == 2 && right == 4) {
+      eliminate<2, 4>(k, 2, 4, negligible, growth);
+    } else {
+      eliminate<0, 0>(k, below, right, negligible, growth);
+    }
+    if (substitution != nullptr) substitution->forward_step(k);
+    for (const std::size_t end = std::min(n, active_end + lookahead); built < end;) build(built++);
+  }
+  growth_ = growth;
+  if (substitution != nullptr) substitution->back();
+}
+
+template <std::size_t FixedBelow, std::size_t FixedRight>
+void BandedLU::eliminate(std::size_t k, std::size_t runtime_below, std::size_t runtime_right, double negligible,
+                         double& growth) {
+  const std::size_t below = FixedBelow > 0 ? FixedBelow : runtime_below;
+  const std::size_t right = FixedRight > 0 ? FixedRight : runtime_right;
+  const std::size_t w = width_;
+  double* data = data_.data();
+  detail::BandedRowInfo* info = info_.data();
+  double* u = data + k * w + info[k].lead;                                                    // u[o] = A(k, k + o)
+  auto row_below = [&](std::size_t i) { return data + (k + i) * w + info[k + i].lead - i; };  // [o] = A(k + i, k + o)
+  std::size_t p = 0;
+  double best = std::abs(u[0]);
+  for (std::size_t i = 1; i <= below; ++i) {
+    const double candidate = std::abs(row_below(i)[0]);
+    if (candidate > best) {
+      best = candidate;
+      p = i;
+    }
+  }
+  if (!(best > negligible)) throw singular_error(k, size_);
+  info[k].pivot = static_cast<std::uint16_t>(p) & 0xff;
+  if (p != 0) {
+    double* other = row_below(p);
+    for (std::size_t o = 0; o <= right; ++o) std::swap(u[o], other[o]);
+  }
+  const double inverse = 1.0 / u[0];
+  for (std::size_t o = 0; o <= right; ++o) growth = std::max(growth, std::abs(u[o]));  // row k of U is final
+  for (std::size_t i = 1; i <= below; ++i) {
+    double* row = row_below(i);
+    const double l = row[0] * inverse;
+    row[0] = l;
+    if (l == 0.0) continue;
+    for (std::size_t o = 1; o <= right; ++o) row[o] -= l * u[o];
+  }
+  u[0] = inverse;  // solve() multiplies by it; U(k, k) itself is not needed again
+}
+
+}  // namespace bspline
