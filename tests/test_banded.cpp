@@ -132,3 +132,66 @@ TEST(Banded, DenseViewAddsAliasedCyclicOffsets) {
   EXPECT_EQ(a.entry(0, 0), 2.0);
   EXPECT_EQ(a.entry(0, 1), 4.0);
 }
+
+namespace {
+
+// Rows of varying extents, built on demand: the two top rows and the two bottom ones reach
+// five columns, the interior three, the way a collocation system's end conditions do.
+struct ProfileRows {
+  std::size_t n;
+  std::vector<double> dense;  // the same matrix, row-major, as the oracle sees it
+  std::vector<double> rhs;    // `rhs_columns` values a row
+  std::size_t rhs_columns;
+
+  std::size_t size() const { return n; }
+  ColumnRange columns_of(std::size_t r) const {
+    if (r < 2) return {0, 4};
+    if (r + 2 >= n) return {n - 5, n - 1};
+    return {std::min(r - 1, n - 5), r + 1};  // first columns never decrease
+  }
+  ColumnRange columns(std::size_t r) const { return columns_of(r); }
+  void fill(std::size_t r, std::span<double> entries, std::span<double> b) const {
+    const ColumnRange range = columns_of(r);
+    for (std::size_t c = range.first; c <= range.last; ++c) entries[c - range.first] = dense[r * n + c];
+    std::copy_n(rhs.begin() + static_cast<std::ptrdiff_t>(r * rhs_columns), b.size(), b.begin());
+  }
+};
+
+ProfileRows profile_rows(std::size_t n, std::size_t columns, unsigned seed) {
+  ProfileRows rows{n, std::vector<double>(n * n, 0.0), oracle::random_values(n * columns, seed + 1), columns};
+  const std::vector<double> values = oracle::random_values(n * n, seed);
+  for (std::size_t r = 0; r < n; ++r) {
+    const ColumnRange range = rows.columns_of(r);
+    for (std::size_t c = range.first; c <= range.last; ++c) rows.dense[r * n + c] = values[r * n + c];
+    rows.dense[r * n + r] += 1.0;  // well-posed; pivoting still swaps rows
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST(Banded, RowsBuiltOnDemandMatchDenseElimination) {
+  for (std::size_t n : {6u, 7u, 40u, 300u}) {
+    for (std::size_t columns : {1u, 2u}) {
+      ProfileRows rows = profile_rows(n, columns, static_cast<unsigned>(n + columns));
+      const std::vector<double> reference = oracle::dense_solve(rows.dense, rows.rhs, n, columns);
+      std::vector<double> x(n * columns);
+      const BandedLU lu = BandedLU::from_rows(rows, x, columns);  // fill() writes the right-hand side
+      for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], reference[i], 1e-12 * (1 + std::abs(reference[i])));
+      // solve() again from the factors, and the residual bound holds for what it computes.
+      std::vector<double> again = rows.rhs;
+      lu.solve(again, columns);
+      double largest = 0.0;
+      for (double v : again) largest = std::max(largest, std::abs(v));
+      const double bound = lu.residual_scale(0, n) * largest;
+      for (std::size_t r = 0; r < n; ++r) {
+        for (std::size_t j = 0; j < columns; ++j) {
+          double miss = rows.rhs[r * columns + j];
+          for (std::size_t c = 0; c < n; ++c) miss -= rows.dense[r * n + c] * again[c * columns + j];
+          EXPECT_LE(std::abs(miss), bound) << "row " << r;
+          EXPECT_EQ(again[r * columns + j], x[r * columns + j]);
+        }
+      }
+    }
+  }
+}

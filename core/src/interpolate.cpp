@@ -11,6 +11,7 @@
 #include "bspline/basis.hpp"
 #include "bspline/error.hpp"
 #include "bspline/knots.hpp"
+#include "reciprocal_table.hpp"
 
 namespace bspline {
 namespace {
@@ -235,45 +236,6 @@ class RowBasis {
   std::span<const double> knots_;
   SpanReciprocals inverse_{};
   std::size_t cached_span_ = std::numeric_limits<std::size_t>::max() - 1;
-};
-
-// The reciprocals 1 / (l_{i+p} - l_i) of a block of consecutive spans, level by level. One
-// loop of divisions per block (which the compiler vectorizes) instead of a few scalar ones per
-// row, and no value handed from row to row through memory (the stores and wider loads of a
-// per-row cache stall the processor). Same operands, so the same values as SpanReciprocals.
-template <int Degree>
-class ReciprocalTable {
- public:
-  // Level p's reciprocals for span j (see basis_functions_with), j <= last_span; refills the
-  // table when j is outside it.
-  auto levels(std::span<const double> knots, int degree, std::size_t j, std::size_t last_span) {
-    if (j < first_ || j >= end_) refill(knots, degree, j, last_span);
-    const std::size_t offset = j - first_ + static_cast<std::size_t>(degree);
-    return [this, offset](int p) {
-      return table_.data() + static_cast<std::size_t>(p - 1) * stride + offset - static_cast<std::size_t>(p);
-    };
-  }
-
- private:
-  static constexpr std::size_t block = 64;
-  static constexpr std::size_t stride = block + max_degree;
-
-  // Row p-1, entry q: 1 / (l_{i+p} - l_i) for i = first - n + 1 + q, the spans first .. end-1.
-  void refill(std::span<const double> knots, int runtime_degree, std::size_t j, std::size_t last_span) {
-    const int degree = Degree > 0 ? Degree : runtime_degree;
-    const auto n = static_cast<std::size_t>(degree);
-    first_ = j;
-    end_ = std::min(j + block, last_span + 1);
-    const std::size_t count = end_ - first_ + n - 1;
-    const double* lambda = knots.data() + first_ - n + 1;
-    for (int p = 1; p <= degree; ++p) {
-      double* row = table_.data() + static_cast<std::size_t>(p - 1) * stride;
-      for (std::size_t q = 0; q < count; ++q) row[q] = 1.0 / (lambda[q + static_cast<std::size_t>(p)] - lambda[q]);
-    }
-  }
-
-  std::array<double, max_degree * stride> table_;
-  std::size_t first_ = 1, end_ = 0;
 };
 
 Error overflow_error(std::size_t r, double t) {

@@ -10,7 +10,7 @@
 
 namespace bspline::detail {
 namespace {
-constexpr std::size_t mapping_threshold = std::size_t{4} << 20;  // bytes
+constexpr std::size_t mapping_threshold = std::size_t{1} << 20;  // bytes
 constexpr std::size_t huge_page = std::size_t{2} << 20;
 
 std::size_t mapped_size(std::size_t bytes) { return (bytes + huge_page - 1) / huge_page * huge_page; }

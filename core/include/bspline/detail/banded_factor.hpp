@@ -108,6 +108,10 @@ struct Substitution {
       const std::size_t right = f.right(k);
       if (z != nullptr) accumulate_inverse_bound(f, k, last, z);
       double* bk = b + k * c;
+      if (c == 1 && right == 2) {  // the natural cubic's interior, unrolled
+        bk[0] = (bk[0] - u[2] * b[k + 2] - u[1] * b[k + 1]) * u[0];
+        continue;
+      }
       for (std::size_t j = 0; j < c; ++j) {
         double sum = bk[j];
         for (std::size_t o = right; o >= 2; --o) sum -= u[o] * b[(k + o) * c + j];
