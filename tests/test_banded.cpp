@@ -176,7 +176,8 @@ TEST(Banded, RowsBuiltOnDemandMatchDenseElimination) {
       ProfileRows rows = profile_rows(n, columns, static_cast<unsigned>(n + columns));
       const std::vector<double> reference = oracle::dense_solve(rows.dense, rows.rhs, n, columns);
       std::vector<double> x(n * columns);
-      const BandedLU lu = BandedLU::from_rows(rows, x, columns);  // fill() writes the right-hand side
+      // fill() writes the right-hand side; the bound of rows 1 .. n-2 rides along the solve.
+      const BandedLU lu = BandedLU::from_rows(rows, x, columns, {1, n - 1});
       for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], reference[i], 1e-12 * (1 + std::abs(reference[i])));
       // solve() again from the factors, and the residual bound holds for what it computes.
       std::vector<double> again = rows.rhs;
@@ -184,6 +185,9 @@ TEST(Banded, RowsBuiltOnDemandMatchDenseElimination) {
       double largest = 0.0;
       for (double v : again) largest = std::max(largest, std::abs(v));
       const double bound = lu.residual_scale(0, n) * largest;
+      // What rode along equals its own pass over the factors.
+      ProfileRows copy = rows;
+      EXPECT_EQ(lu.residual_scale(1, n - 1), BandedLU::from_rows(copy).residual_scale(1, n - 1));
       for (std::size_t r = 0; r < n; ++r) {
         for (std::size_t j = 0; j < columns; ++j) {
           double miss = rows.rhs[r * columns + j];

@@ -78,15 +78,7 @@ BandedLU::BandedLU(BandedMatrix&& matrix, std::span<double> rhs, std::size_t col
   MatrixRows rows{a};
   // The right-hand side is already in place: solve it after factoring rather than have fill() copy it.
   *this = from_rows(rows);
-  if (!rhs.empty()) {
-    inverse_bound_.assign(size_, 1.0);
-    const detail::BandedFactors f = factors();
-    detail::with_substitution(f, rhs.data(), columns, [&](auto substitution) {
-      substitution.z = inverse_bound_.data();
-      for (std::size_t k = 0; k < size_; ++k) substitution.forward_step(k);
-      substitution.back();
-    });
-  }
+  if (!rhs.empty()) solve(rhs, columns);
 }
 
 void BandedLU::solve(std::span<double> rhs, std::size_t columns) const {
@@ -100,20 +92,14 @@ void BandedLU::solve(std::span<double> rhs, std::size_t columns) const {
 
 double BandedLU::residual_scale(std::size_t first_row, std::size_t last_row) const {
   if (first_row >= last_row) return 0.0;
-  const std::size_t n = size_;
-  const detail::BandedFactors f = factors();
-  // z = |M^-1| 1 for the elimination form A = M^-1 U, M = L_{n-1} P_{n-1} ... L_0 P_0:
-  // apply |L_k^-1| then P_k from the last step to the first (z ends in the original row order).
-  detail::Vector<double> computed;
-  if (inverse_bound_.empty()) {  // not done along a first solve: its own pass
-    computed.assign(n, 1.0);
-    std::size_t last = n - 1;
-    for (std::size_t k = n; k-- > 0;) detail::Substitution<1>::accumulate_inverse_bound(f, k, last, computed.data());
-  }
-  const detail::Vector<double>& z = inverse_bound_.empty() ? computed : inverse_bound_;
   double worst = 0.0;
-  for (std::size_t i = first_row; i < last_row; ++i)
-    worst = std::max(worst, z[i] * detail::power_of_two(info_[i].exponent));
+  if (bound_ && bound_->rows == RowRange{first_row, last_row}) {
+    worst = bound_->worst;  // computed along the first solve
+  } else {
+    detail::InverseBound bound(factors(), {first_row, last_row});
+    for (std::size_t k = size_; k-- > 0;) bound.step(k);
+    worst = bound.worst();
+  }
   // gamma_k = k u / (1 - k u), k = 3 x the longest inner product (a row's slots); |U| row
   // sums are at most that many times its largest entry.
   const double u = std::numeric_limits<double>::epsilon() / 2;

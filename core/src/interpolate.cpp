@@ -510,7 +510,9 @@ Spline interpolate_as_given(const Points& points, int degree, const Boundary& bo
     x.resize(problem.size() * d);
     with_fixed_degree(degree, [&]<int Degree>() {
       OpenRows<Degree> rows(problem, knots);
-      factored.emplace(BandedLU::from_rows(rows, x, d));
+      // The residual bound of the point rows rides along the solve.
+      const std::size_t first_point = problem.left.size();
+      factored.emplace(BandedLU::from_rows(rows, x, d, {first_point, first_point + problem.intervals() + 1}));
     });
   }
   const BandedSolver& solver = *factored;

@@ -96,12 +96,20 @@ class BandedLU {
   // Throws Error(numerical) when a pivot is zero or negligible against the matrix's scale.
   explicit BandedLU(BandedMatrix&& matrix, std::span<double> rhs = {}, std::size_t columns = 1);
 
+  // Rows [first, last).
+  struct RowRange {
+    std::size_t first = 0, last = 0;
+    bool operator==(const RowRange&) const = default;
+  };
+
   // The same for rows produced on demand (see BandedRows), solving for rhs when it is not
-  // empty; each row's right-hand side is written into rhs by rows.fill(). Defined in
+  // empty; each row's right-hand side is written into rhs by rows.fill(). The solve also
+  // computes residual_scale() for `bound_rows` on the way. Defined in
   // bspline/detail/banded_factor.hpp. Precondition (asserted): each row's nonzeros within 255
   // columns left of the diagonal.
   template <BandedRows Rows>
-  static BandedLU from_rows(Rows& rows, std::span<double> rhs = {}, std::size_t columns = 1);
+  static BandedLU from_rows(Rows& rows, std::span<double> rhs = {}, std::size_t columns = 1,
+                            RowRange bound_rows = {});
 
   std::size_t size() const noexcept { return size_; }
   // Overwrites rhs (size() rows of `columns` values, row-major) with the solution.
@@ -114,6 +122,12 @@ class BandedLU {
   double residual_scale(std::size_t first_row, std::size_t last_row) const;
 
  private:
+  // max z_r 2^(e_r) over `rows` (see detail::InverseBound), computed along the first solve.
+  struct Bound {
+    RowRange rows;
+    double worst = 0.0;
+  };
+
   BandedLU() = default;
   detail::BandedFactors factors() const;
   template <typename Rows, typename Substitution>
@@ -129,7 +143,7 @@ class BandedLU {
   detail::ZeroedArray data_;
   detail::Vector<detail::BandedRowInfo> info_;  // per row: its lead, pivot and exponent
   double growth_ = 0.0;                         // max |U(i, j)| of the equilibrated matrix
-  detail::Vector<double> inverse_bound_;        // |M^-1| 1, from the first solve (see residual_scale)
+  std::optional<Bound> bound_;
 };
 
 // Factors a banded or cyclic matrix once and solves A x = b for any number of right-hand

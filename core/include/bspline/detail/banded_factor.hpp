@@ -54,6 +54,42 @@ struct BandedFactors {
   bool active(std::size_t r, std::size_t k) const { return r - info[r].lead <= k; }
 };
 
+// max over rows [first, last) of z_r 2^(e_r), z = |M^-1| 1 (A = M^-1 U, M = L_{n-1} P_{n-1}
+// ... L_0 P_0, e_r row r's equilibration exponent), from the steps taken from the last to the
+// first: |L_k^-1| then P_k. z is held only for the rows the steps still touch: row r enters
+// at step r (z_r = 1: later steps touch rows > k) and is final once step f(r), its first
+// column, is done; those rows span less than a row's slots, a small ring.
+class InverseBound {
+ public:
+  InverseBound(const BandedFactors& f, BandedLU::RowRange rows)
+      : f_(f), rows_(rows), ring_(std::bit_ceil(f.w + 1)), last_(f.n - 1), pending_(f.n) {}
+
+  // Step k, for k = n - 1 down to 0.
+  void step(std::size_t k) {
+    z(k) = 1.0;
+    while (last_ > k && !f_.active(last_, k)) --last_;
+    for (std::size_t i = 1; k + i <= last_; ++i) z(k + i) += std::abs(f_.lower(k, i));
+    const std::size_t p = k + f_.info[k].pivot;
+    if (p != k) std::swap(z(k), z(p));
+    for (; pending_ > k && pending_ - 1 - f_.info[pending_ - 1].lead >= k; --pending_) {
+      const std::size_t r = pending_ - 1;
+      if (r >= rows_.first && r < rows_.last) worst_ = std::max(worst_, z(r) * power_of_two(f_.info[r].exponent));
+    }
+  }
+  // After step 0.
+  double worst() const { return worst_; }
+
+ private:
+  double& z(std::size_t r) { return ring_[r & (ring_.size() - 1)]; }
+
+  BandedFactors f_;
+  BandedLU::RowRange rows_;
+  std::vector<double> ring_;
+  std::size_t last_;     // the last row active at the current step
+  std::size_t pending_;  // rows [0, pending_) are not final yet
+  double worst_ = 0.0;
+};
+
 // Forward and back substitution with the factors, shared by solve() and by the
 // factorization, which eliminates its first right-hand side as it goes. FixedColumns > 0 lets
 // the compiler unroll the common one-column case. Forward steps are taken in order 0, 1, ...
@@ -62,7 +98,7 @@ struct Substitution {
   BandedFactors f;
   double* b;
   std::size_t runtime_columns;
-  double* z = nullptr;         // when set, back() also accumulates |M^-1| 1 (see residual_scale) here
+  InverseBound* bound = nullptr;  // when set, back() also takes its steps (see residual_scale)
   std::size_t active_end = 0;  // rows below it have had their right-hand side equilibrated
 
   std::size_t columns() const { return FixedColumns > 0 ? FixedColumns : runtime_columns; }
@@ -88,25 +124,14 @@ struct Substitution {
     }
   }
 
-  // Step k of z = |M^-1| 1 (A = M^-1 U, M = L_{n-1} P_{n-1} ... L_0 P_0), taken from the last
-  // step to the first: |L_k^-1| then P_k. z[k] is still 1 here (later steps touch rows > k).
-  // `last` is the last row active at step k, kept by the caller as k decreases.
-  static void accumulate_inverse_bound(const BandedFactors& f, std::size_t k, std::size_t& last, double* z) {
-    while (last > k && !f.active(last, k)) --last;
-    for (std::size_t i = 1; k + i <= last; ++i) z[k + i] += std::abs(f.lower(k, i));
-    const std::size_t p = k + f.info[k].pivot;
-    if (p != k) std::swap(z[k], z[p]);
-  }
-
   // Back substitution sums the far terms first and x_{k+1} last: only that last step lies on
   // the row-to-row dependency chain, which is what bounds the speed here.
   void back() const {
     const std::size_t c = columns();
-    std::size_t last = f.n - 1;
     for (std::size_t k = f.n; k-- > 0;) {
       const double* u = f.upper(k);
       const std::size_t right = f.right(k);
-      if (z != nullptr) accumulate_inverse_bound(f, k, last, z);
+      if (bound != nullptr) bound->step(k);
       double* bk = b + k * c;
       if (c == 1 && right == 2) {  // the natural cubic's interior, unrolled
         bk[0] = (bk[0] - u[2] * b[k + 2] - u[1] * b[k + 1]) * u[0];
@@ -139,7 +164,7 @@ namespace bspline {
 inline detail::BandedFactors BandedLU::factors() const { return {data_.data(), size_, width_, info_.data()}; }
 
 template <BandedRows Rows>
-BandedLU BandedLU::from_rows(Rows& rows, std::span<double> rhs, std::size_t columns) {
+BandedLU BandedLU::from_rows(Rows& rows, std::span<double> rhs, std::size_t columns, RowRange bound_rows) {
   BandedLU lu;
   const std::size_t n = rows.size();
   assert(rhs.empty() || rhs.size() == n * columns);
@@ -163,11 +188,10 @@ BandedLU BandedLU::from_rows(Rows& rows, std::span<double> rhs, std::size_t colu
   lu.width_ = width;
   lu.data_ = detail::ZeroedArray(n * width);
   detail::with_substitution(lu.factors(), rhs.data(), columns, [&](auto substitution) {
-    if (!rhs.empty()) {  // the residual bound's pass rides along the first solve
-      lu.inverse_bound_.assign(n, 1.0);
-      substitution.z = lu.inverse_bound_.data();
-    }
+    detail::InverseBound bound(lu.factors(), bound_rows);
+    if (!rhs.empty() && bound_rows.first < bound_rows.last) substitution.bound = &bound;  // rides along
     lu.factor(rows, rhs.empty() ? nullptr : &substitution);
+    if (substitution.bound != nullptr) lu.bound_ = Bound{bound_rows, bound.worst()};
   });
   return lu;
 }
