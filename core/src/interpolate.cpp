@@ -121,15 +121,17 @@ int periodic_shift(int degree) { return (degree - 1) / 2; }
 // subnormal, and the periodic extension t_k + (t_m - t_0) may round two knots together.
 void require_resolvable_knots(const Problem& problem, std::span<const double> knots) {
   const auto& t = problem.points.t;
-  for (std::size_t i = 1; i < t.size(); ++i) {
-    if (t[i] - t[i - 1] >= std::numeric_limits<double>::min()) continue;
-    throw Error(ErrorKind::data,
-                "t[" + std::to_string(i) + "] - t[" + std::to_string(i - 1) + "] = " + format_number(t[i] - t[i - 1]) +
-                    " is below the smallest normal double (2.2e-308): the basis would divide by it",
-                i);
-  }
   for (std::size_t j = 1; j < knots.size(); ++j) {
     if (knots[j] - knots[j - 1] >= std::numeric_limits<double>::min()) continue;
+    // The interior knots are t itself: a gap of t's own is what the message names first.
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      if (t[i] - t[i - 1] >= std::numeric_limits<double>::min()) continue;
+      throw Error(ErrorKind::data,
+                  "t[" + std::to_string(i) + "] - t[" + std::to_string(i - 1) +
+                      "] = " + format_number(t[i] - t[i - 1]) +
+                      " is below the smallest normal double (2.2e-308): the basis would divide by it",
+                  i);
+    }
     throw Error(ErrorKind::data, std::string(problem.periodic ? "the periodic extension of t by its period "
                                                               : "the extension of t beyond its ends by ") +
                                      format_number(problem.periodic ? t.back() - t.front() : t[1] - t[0]) +
@@ -170,7 +172,8 @@ void for_each_row(const Problem& problem, Visit&& visit, bool include_points = t
   const std::size_t a = problem.left.size();
   const std::size_t points_end = problem.size() - problem.right.size();
   for (std::size_t r = 0; r < problem.size(); ++r) {
-    if (!include_points && r >= a && r < points_end) continue;
+    if (!include_points && r == a) r = points_end;  // straight to the right conditions
+    if (r == problem.size()) break;
     visit(r, row_at(problem, r));
   }
 }

@@ -108,8 +108,7 @@ class BandedLU {
   // bspline/detail/banded_factor.hpp. Precondition (asserted): each row's nonzeros within 255
   // columns left of the diagonal.
   template <BandedRows Rows>
-  static BandedLU from_rows(Rows& rows, std::span<double> rhs = {}, std::size_t columns = 1,
-                            RowRange bound_rows = {});
+  static BandedLU from_rows(Rows& rows, std::span<double> rhs = {}, std::size_t columns = 1, RowRange bound_rows = {});
 
   std::size_t size() const noexcept { return size_; }
   // Overwrites rhs (size() rows of `columns` values, row-major) with the solution.

@@ -99,7 +99,7 @@ struct Substitution {
   double* b;
   std::size_t runtime_columns;
   InverseBound* bound = nullptr;  // when set, back() also takes its steps (see residual_scale)
-  std::size_t active_end = 0;  // rows below it have had their right-hand side equilibrated
+  std::size_t active_end = 0;     // rows below it have had their right-hand side equilibrated
 
   std::size_t columns() const { return FixedColumns > 0 ? FixedColumns : runtime_columns; }
 
