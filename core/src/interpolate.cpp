@@ -498,6 +498,7 @@ Spline interpolate_as_given(const Points& points, int degree, const Boundary& bo
   constexpr double fail = fail_miss;
   const Problem problem = make_problem(points, degree, boundary);
   const std::size_t d = points.dimension;
+  const BandedLU::RowRange point_rows{problem.left.size(), problem.left.size() + problem.intervals() + 1};
   // Open systems are built row by row inside the elimination; periodic ones are cyclic and
   // assembled first. Either way x is solved on the way.
   detail::Vector<double> knots;
@@ -513,9 +514,7 @@ Spline interpolate_as_given(const Points& points, int degree, const Boundary& bo
     x.resize(problem.size() * d);
     with_fixed_degree(degree, [&]<int Degree>() {
       OpenRows<Degree> rows(problem, knots);
-      // The residual bound of the point rows rides along the solve.
-      const std::size_t first_point = problem.left.size();
-      factored.emplace(BandedLU::from_rows(rows, x, d, {first_point, first_point + problem.intervals() + 1}));
+      factored.emplace(BandedLU::from_rows(rows, x, d, point_rows));  // their residual bound rides along
     });
   }
   const BandedSolver& solver = *factored;
@@ -531,11 +530,9 @@ Spline interpolate_as_given(const Points& points, int degree, const Boundary& bo
   // max |p|, only the n - 1 condition rows are checked explicitly.
   double miss = std::numeric_limits<double>::quiet_NaN();
   bool certified = false;
-  const std::size_t first_point = problem.left.size();
   // Small systems always get one refinement step (it is cheap there and buys the last ulp).
   const std::size_t small_system = 10000;
-  if (const auto scale = solver.residual_scale(first_point, first_point + problem.intervals() + 1);
-      scale && x.size() > small_system) {
+  if (const auto scale = solver.residual_scale(point_rows.first, point_rows.last); scale && x.size() > small_system) {
     const double largest_p = points_scale(points.values);
     double largest_x = 0.0;
     for (double v : x) largest_x = std::max(largest_x, std::isfinite(v) ? std::abs(v) : INFINITY);  // NaN fails too

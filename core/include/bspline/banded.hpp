@@ -91,8 +91,7 @@ struct BandedFactors;
 class BandedLU {
  public:
   // Factors a BandedMatrix (its rows taken as columns row - lower .. row + upper). With a
-  // right-hand side (size() rows of `columns` values), also solves A x = rhs on the way: its
-  // forward substitution rides along the elimination, off the elimination's dependency chain.
+  // right-hand side (size() rows of `columns` values), then also solves A x = rhs in place.
   // Throws Error(numerical) when a pivot is zero or negligible against the matrix's scale.
   explicit BandedLU(BandedMatrix&& matrix, std::span<double> rhs = {}, std::size_t columns = 1);
 
@@ -103,7 +102,8 @@ class BandedLU {
   };
 
   // The same for rows produced on demand (see BandedRows), solving for rhs when it is not
-  // empty; each row's right-hand side is written into rhs by rows.fill(). The solve also
+  // empty (its forward substitution rides along the elimination, off the elimination's
+  // dependency chain); each row's right-hand side is written into rhs by rows.fill(). The solve also
   // computes residual_scale() for `bound_rows` on the way. Defined in
   // bspline/detail/banded_factor.hpp. Precondition (asserted): each row's nonzeros within 255
   // columns left of the diagonal.
