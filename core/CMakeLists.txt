@@ -7,6 +7,7 @@ add_library(bspline_core
   src/error.cpp
   src/interpolate.cpp
   src/knots.cpp
+  src/reciprocal_table.cpp
   src/spline.cpp
   src/memory.cpp)
 add_library(bspline::core ALIAS bspline_core)

@@ -258,7 +258,8 @@ class OpenRows {
 
   std::size_t size() const { return problem_.size(); }
   ColumnRange columns(std::size_t r) const { return columns_(r); }
-  void fill(std::size_t r, std::span<double> entries, std::span<double> rhs) {
+  // Inlined into the elimination loop, like its steps (see BandedLU::eliminate).
+  [[gnu::always_inline]] void fill(std::size_t r, std::span<double> entries, std::span<double> rhs) {
     const std::size_t i = r - problem_.left.size();
     if (r < problem_.left.size() || i >= problem_.intervals()) [[unlikely]] {
       fill_end_row(r, entries, rhs);

@@ -1,5 +1,6 @@
 #include "bspline/detail/memory.hpp"
 
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 #include <utility>
@@ -19,9 +20,18 @@ std::size_t mapped_size(std::size_t bytes) { return (bytes + huge_page - 1) / hu
 void* allocate_zeroed(std::size_t bytes) {
 #if defined(__linux__)
   if (bytes >= mapping_threshold) {
+    // Huge pages need a 2 MiB aligned address, which mmap does not promise: map one huge page
+    // more and give back the unaligned ends.
     const std::size_t rounded = mapped_size(bytes);
-    void* p = ::mmap(nullptr, rounded, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (p == MAP_FAILED) throw std::bad_alloc();
+    void* mapped = ::mmap(nullptr, rounded + huge_page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (mapped == MAP_FAILED) throw std::bad_alloc();
+    const auto start = reinterpret_cast<std::uintptr_t>(mapped);
+    const std::uintptr_t aligned = (start + huge_page - 1) / huge_page * huge_page;
+    if (aligned > start) ::munmap(mapped, aligned - start);
+    if (const std::size_t tail = huge_page - (aligned - start); tail > 0) {
+      ::munmap(reinterpret_cast<void*>(aligned + rounded), tail);
+    }
+    void* p = reinterpret_cast<void*>(aligned);
     ::madvise(p, rounded, MADV_HUGEPAGE);  // a hint: without THP the pages are just smaller
     return p;
   }

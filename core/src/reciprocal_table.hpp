@@ -11,6 +11,11 @@
 
 namespace bspline {
 
+// out[q] = 1 / (lambda[q + p] - lambda[q]), q < count. Compiled for the widest vectors the
+// processor has (chosen at load time): divisions are correctly rounded, so every width gives
+// the same values, and a block's divisions are most of the point rows' arithmetic.
+void reciprocal_differences(const double* lambda, std::size_t count, std::size_t p, double* out);
+
 // The reciprocals 1 / (l_{i+p} - l_i) of a block of consecutive spans, level by level. One
 // loop of divisions per block (which the compiler vectorizes) instead of a few scalar ones per
 // row, and no value handed from row to row through memory (the stores and wider loads of a
@@ -41,8 +46,8 @@ class ReciprocalTable {
     const std::size_t count = end_ - first_ + n - 1;
     const double* lambda = knots.data() + first_ - n + 1;
     for (int p = 1; p <= degree; ++p) {
-      double* row = table_.data() + static_cast<std::size_t>(p - 1) * stride;
-      for (std::size_t q = 0; q < count; ++q) row[q] = 1.0 / (lambda[q + static_cast<std::size_t>(p)] - lambda[q]);
+      reciprocal_differences(lambda, count, static_cast<std::size_t>(p),
+                             table_.data() + static_cast<std::size_t>(p - 1) * stride);
     }
   }
 

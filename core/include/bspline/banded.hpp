@@ -132,9 +132,11 @@ class BandedLU {
   template <typename Rows, typename Substitution>
   void factor(Rows& rows, Substitution* substitution);
   // Step k of the elimination: pivot, swap, and eliminate column k from the `below` rows under
-  // row k, over the `right` columns right of the diagonal (fixed > 0: unrolled).
+  // row k, over the `right` columns right of the diagonal (fixed > 0: unrolled). Always inlined
+  // into factor(): as a call it made the fit ~5% slower (operands through memory, less overlap).
   template <std::size_t FixedBelow, std::size_t FixedRight>
-  void eliminate(std::size_t k, std::size_t below, std::size_t right, double negligible, double& growth);
+  [[gnu::always_inline]] inline void eliminate(std::size_t k, std::size_t below, std::size_t right, double negligible,
+                                               double& growth);
 
   std::size_t size_ = 0;
   std::size_t width_ = 0;  // slots per row: row r holds columns r - lead .. r - lead + width_ - 1

@@ -110,8 +110,9 @@ struct Substitution {
     for (std::size_t j = 0; j < columns(); ++j) b[r * columns() + j] *= factor;
   }
 
-  // Step k of forward substitution: needs pivot[k] and the multipliers of column k.
-  void forward_step(std::size_t k) {
+  // Step k of forward substitution: needs pivot[k] and the multipliers of column k. Inlined
+  // like BandedLU::eliminate, whose steps it follows.
+  [[gnu::always_inline]] void forward_step(std::size_t k) {
     const std::size_t c = columns();
     while (active_end < f.n && f.active(active_end, k)) equilibrate(active_end++);
     const std::size_t p = k + f.info[k].pivot;
