@@ -1,5 +1,6 @@
 # bspline::core: the math of the seed, pure C++20 (no Vulkan, no I/O).
 add_library(bspline_core
+  src/array_scan.cpp
   src/batch.cpp
   src/banded.cpp
   src/boundary.cpp

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "array_scan.hpp"
 #include "bspline/basis.hpp"
 #include "bspline/error.hpp"
 #include "bspline/knots.hpp"
@@ -16,7 +17,9 @@
 namespace bspline {
 namespace {
 
-void validate(const Points& points, int degree, const Boundary& boundary) {
+// Throws for any bad input, naming it; returns max |p| (no less than the smallest normal double:
+// subnormal points carry fewer digits than the promise), the scale of the point rows.
+double validate(const Points& points, int degree, const Boundary& boundary) {
   if (degree < 1 || degree > max_degree) {
     throw Error(ErrorKind::parameter,
                 "degree " + std::to_string(degree) + " is out of range 1.." + std::to_string(max_degree));
@@ -33,7 +36,11 @@ void validate(const Points& points, int degree, const Boundary& boundary) {
                                      std::to_string(points.values.size()));
   }
   const auto& t = points.t;
-  for (std::size_t i = 0; i < count; ++i) {
+  const MagnitudeScan t_scan = scan_magnitudes(t);
+  const MagnitudeScan p_scan = scan_magnitudes(points.values);
+  const bool all_fine = t_scan.all_finite && p_scan.all_finite && std::isfinite(t.back() - t.front()) &&
+                        gaps_at_least(t, std::numeric_limits<double>::denorm_min());
+  for (std::size_t i = 0; i < (all_fine ? 0 : count); ++i) {  // only to name what is wrong
     if (!std::isfinite(t[i])) {
       throw Error(ErrorKind::data, "t[" + std::to_string(i) + "] = " + format_number(t[i]) + " is not finite", i);
     }
@@ -91,11 +98,13 @@ void validate(const Points& points, int degree, const Boundary& boundary) {
       }
     }
   }
+  return std::max(p_scan.largest, std::numeric_limits<double>::min());
 }
 
 // The problem after validation: the points, the degree, and the end conditions split by end.
 struct Problem {
   Points points;
+  double point_scale;  // max |p| (see validate)
   int degree;
   bool periodic;
   std::vector<EndCondition> left, right;
@@ -105,8 +114,8 @@ struct Problem {
 };
 
 Problem make_problem(const Points& points, int degree, const Boundary& boundary) {
-  validate(points, degree, boundary);
-  Problem problem{points, degree, boundary.kind == Boundary::Kind::periodic, {}, {}};
+  const double point_scale = validate(points, degree, boundary);
+  Problem problem{points, point_scale, degree, boundary.kind == Boundary::Kind::periodic, {}, {}};
   for (EndCondition& c : resolve_conditions(boundary, degree, points.dimension)) {
     (c.end == End::left ? problem.left : problem.right).push_back(std::move(c));
   }
@@ -120,6 +129,7 @@ int periodic_shift(int degree) { return (degree - 1) / 2; }
 // reciprocals 1 / (l_{j+1} - l_j) stay finite. t is strictly increasing, but its gaps may be
 // subnormal, and the periodic extension t_k + (t_m - t_0) may round two knots together.
 void require_resolvable_knots(const Problem& problem, std::span<const double> knots) {
+  if (gaps_at_least(knots, std::numeric_limits<double>::min())) return;
   const auto& t = problem.points.t;
   for (std::size_t j = 1; j < knots.size(); ++j) {
     if (knots[j] - knots[j - 1] >= std::numeric_limits<double>::min()) continue;
@@ -377,14 +387,6 @@ void unknowns_to_coefficients(const Problem& problem, std::span<const double> x,
   for (std::size_t k = 0; k < n; ++k) std::copy_n(c.data() + (m + k) % m * d, d, c.data() + (m + k) * d);
 }
 
-// The scale the point rows are measured against: max |p|, but no less than the smallest normal
-// double (subnormal points carry fewer digits than the promise).
-double points_scale(std::span<const double> values) {
-  double largest = std::numeric_limits<double>::min();
-  for (double v : values) largest = std::max(largest, std::abs(v));
-  return largest;
-}
-
 // d - A c for the spline with coefficients c, row by row (into `residual` when it is not
 // empty), and the worst relative miss: point rows against max |p|, condition rows against
 // their own magnitude. NaN if anything overflowed.
@@ -393,7 +395,7 @@ double residual(const Problem& problem, std::span<const double> knots, std::span
   const int n = problem.degree;
   const std::size_t d = problem.points.dimension;
   const double largest_p =  // the scale of the point rows, if visited
-      include_points ? points_scale(problem.points.values) : std::numeric_limits<double>::min();
+      include_points ? problem.point_scale : std::numeric_limits<double>::min();
   double worst = 0.0;
   std::array<double, max_degree + 1> N;
   for_each_row(
@@ -454,7 +456,7 @@ Spline interpolate_normalized(const Points& points, int degree, const Boundary& 
   // could not be formed, which is why this path exists).
   std::vector<double> at_points(points.values.size());
   spline.evaluate(points.t, at_points);
-  const double largest_p = points_scale(points.values);
+  const double largest_p = std::max(scan_magnitudes(points.values).largest, std::numeric_limits<double>::min());
   double worst = 0.0;
   for (std::size_t i = 0; i < at_points.size(); ++i) {
     worst = std::max(worst, std::abs(at_points[i] - points.values[i]));  // NaN stays out: checked below
@@ -534,10 +536,9 @@ Spline interpolate_as_given(const Points& points, int degree, const Boundary& bo
   // Small systems always get one refinement step (it is cheap there and buys the last ulp).
   const std::size_t small_system = 10000;
   if (const auto scale = solver.residual_scale(point_rows.first, point_rows.last); scale && x.size() > small_system) {
-    const double largest_p = points_scale(points.values);
-    double largest_x = 0.0;
-    for (double v : x) largest_x = std::max(largest_x, std::isfinite(v) ? std::abs(v) : INFINITY);  // NaN fails too
-    const double bound = *scale * largest_x / largest_p;
+    const MagnitudeScan x_scan = scan_magnitudes(x);
+    const double largest_x = x_scan.all_finite ? x_scan.largest : INFINITY;  // NaN fails too
+    const double bound = *scale * largest_x / problem.point_scale;
     const double condition_miss = residual(problem, knots, x, {}, false);
     certified = bound <= guaranteed && condition_miss <= refine;
     if (certified) miss = std::max(bound, condition_miss);

@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "array_scan.hpp"
 #include "bspline/basis.hpp"
 #include "bspline/error.hpp"
 #include "bspline/knots.hpp"
@@ -147,7 +148,9 @@ void Spline::validate() const {
     throw Error(ErrorKind::data, "a degree-" + std::to_string(degree_) + " spline needs at least " +
                                      std::to_string(2 * n + 2) + " knots, got " + std::to_string(knots_.size()));
   }
-  for (std::size_t i = 0; i < knots_.size(); ++i) {
+  const bool knots_fine =
+      scan_magnitudes(knots_).all_finite && gaps_at_least(knots_, std::numeric_limits<double>::denorm_min());
+  for (std::size_t i = 0; i < (knots_fine ? 0 : knots_.size()); ++i) {  // only to name what is wrong
     if (!std::isfinite(knots_[i])) {
       throw Error(ErrorKind::data, "knot " + std::to_string(i) + " = " + format_number(knots_[i]) + " is not finite",
                   i);
@@ -166,7 +169,8 @@ void Spline::validate() const {
                                      std::to_string(dimension_) + ", got " + std::to_string(coefficients_.size()) +
                                      " values");
   }
-  for (std::size_t i = 0; i < coefficients_.size(); ++i) {
+  const bool coefficients_fine = scan_magnitudes(coefficients_).all_finite;
+  for (std::size_t i = 0; i < (coefficients_fine ? 0 : coefficients_.size()); ++i) {
     if (!std::isfinite(coefficients_[i])) {
       throw Error(ErrorKind::data,
                   "coefficient " + std::to_string(i / dimension_) + " component " + std::to_string(i % dimension_) +
