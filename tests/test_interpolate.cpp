@@ -289,4 +289,12 @@ TEST(Interpolate, BadInputIsRejectedWithItsIndexAndValue) {
   EXPECT_NE(m.find("p[3] = p[0]"), std::string::npos) << m;
   const std::vector<double> huge = {-1e308, 0, 1e308, 1.5e308};
   EXPECT_NE(data_error([&] { interpolate(points_of(huge, p)); }).find("overflows"), std::string::npos);
+  // A finite range whose extension knots (t_m + k (t_m - t_{m-1})) overflow.
+  const std::vector<double> near_max = {1.6e308, 1.65e308, 1.7e308, 1.75e308};
+  for (const Boundary& boundary : {Boundary::natural(), Boundary::periodic()}) {
+    std::vector<double> values = p;
+    values.back() = values.front();
+    m = data_error([&] { interpolate(points_of(near_max, values), 3, boundary); });
+    EXPECT_NE(m.find("the knots beyond the ends of t overflow"), std::string::npos) << m;
+  }
 }

@@ -17,9 +17,15 @@
 namespace bspline {
 namespace {
 
-// Throws for any bad input, naming it; returns max |p| (no less than the smallest normal double:
-// subnormal points carry fewer digits than the promise), the scale of the point rows.
-double validate(const Points& points, int degree, const Boundary& boundary) {
+// What validation found out on the way.
+struct Validated {
+  double point_scale;  // max |p|, no less than the smallest normal double (subnormal points
+                       // carry fewer digits than the promise): the scale of the point rows
+  bool normal_gaps;    // every t_i - t_{i-1} is at least the smallest normal double
+};
+
+// Throws for any bad input, naming it.
+Validated validate(const Points& points, int degree, const Boundary& boundary) {
   if (degree < 1 || degree > max_degree) {
     throw Error(ErrorKind::parameter,
                 "degree " + std::to_string(degree) + " is out of range 1.." + std::to_string(max_degree));
@@ -36,10 +42,12 @@ double validate(const Points& points, int degree, const Boundary& boundary) {
                                      std::to_string(points.values.size()));
   }
   const auto& t = points.t;
-  const MagnitudeScan t_scan = scan_magnitudes(t);
+  // Gaps of at least the smallest normal double between finite ends: finite, strictly increasing,
+  // and (checked again with the knots) resolvable; gaps that are only subnormal are named there.
   const MagnitudeScan p_scan = scan_magnitudes(points.values);
-  const bool all_fine = t_scan.all_finite && p_scan.all_finite && std::isfinite(t.back() - t.front()) &&
-                        gaps_at_least(t, std::numeric_limits<double>::denorm_min());
+  const bool normal_gaps = gaps_at_least(t, std::numeric_limits<double>::min());
+  const bool all_fine =
+      std::isfinite(t.front()) && std::isfinite(t.back() - t.front()) && p_scan.all_finite && normal_gaps;
   for (std::size_t i = 0; i < (all_fine ? 0 : count); ++i) {  // only to name what is wrong
     if (!std::isfinite(t[i])) {
       throw Error(ErrorKind::data, "t[" + std::to_string(i) + "] = " + format_number(t[i]) + " is not finite", i);
@@ -98,13 +106,13 @@ double validate(const Points& points, int degree, const Boundary& boundary) {
       }
     }
   }
-  return std::max(p_scan.largest, std::numeric_limits<double>::min());
+  return {std::max(p_scan.largest, std::numeric_limits<double>::min()), normal_gaps};
 }
 
 // The problem after validation: the points, the degree, and the end conditions split by end.
 struct Problem {
   Points points;
-  double point_scale;  // max |p| (see validate)
+  Validated checked;
   int degree;
   bool periodic;
   std::vector<EndCondition> left, right;
@@ -114,8 +122,8 @@ struct Problem {
 };
 
 Problem make_problem(const Points& points, int degree, const Boundary& boundary) {
-  const double point_scale = validate(points, degree, boundary);
-  Problem problem{points, point_scale, degree, boundary.kind == Boundary::Kind::periodic, {}, {}};
+  const Validated checked = validate(points, degree, boundary);
+  Problem problem{points, checked, degree, boundary.kind == Boundary::Kind::periodic, {}, {}};
   for (EndCondition& c : resolve_conditions(boundary, degree, points.dimension)) {
     (c.end == End::left ? problem.left : problem.right).push_back(std::move(c));
   }
@@ -129,8 +137,20 @@ int periodic_shift(int degree) { return (degree - 1) / 2; }
 // reciprocals 1 / (l_{j+1} - l_j) stay finite. t is strictly increasing, but its gaps may be
 // subnormal, and the periodic extension t_k + (t_m - t_0) may round two knots together.
 void require_resolvable_knots(const Problem& problem, std::span<const double> knots) {
-  if (gaps_at_least(knots, std::numeric_limits<double>::min())) return;
   const auto& t = problem.points.t;
+  if (!std::isfinite(knots.front()) || !std::isfinite(knots.back())) {
+    throw Error(ErrorKind::data, "the knots beyond the ends of t overflow (" + format_number(knots.front()) + ", " +
+                                     format_number(knots.back()) +
+                                     "): t lies too close to the largest double for this degree");
+  }
+  // The interior knots are t itself, whose gaps validation has seen; the n + 1 knots at each
+  // end are the extension.
+  const std::size_t end = static_cast<std::size_t>(problem.degree) + 1;
+  const double least = std::numeric_limits<double>::min();
+  if (problem.checked.normal_gaps ? gaps_at_least(knots.first(end), least) && gaps_at_least(knots.last(end), least)
+                                  : gaps_at_least(knots, least)) {
+    return;
+  }
   for (std::size_t j = 1; j < knots.size(); ++j) {
     if (knots[j] - knots[j - 1] >= std::numeric_limits<double>::min()) continue;
     // The interior knots are t itself: a gap of t's own is what the message names first.
@@ -395,7 +415,7 @@ double residual(const Problem& problem, std::span<const double> knots, std::span
   const int n = problem.degree;
   const std::size_t d = problem.points.dimension;
   const double largest_p =  // the scale of the point rows, if visited
-      include_points ? problem.point_scale : std::numeric_limits<double>::min();
+      include_points ? problem.checked.point_scale : std::numeric_limits<double>::min();
   double worst = 0.0;
   std::array<double, max_degree + 1> N;
   for_each_row(
@@ -538,7 +558,7 @@ Spline interpolate_as_given(const Points& points, int degree, const Boundary& bo
   if (const auto scale = solver.residual_scale(point_rows.first, point_rows.last); scale && x.size() > small_system) {
     const MagnitudeScan x_scan = scan_magnitudes(x);
     const double largest_x = x_scan.all_finite ? x_scan.largest : INFINITY;  // NaN fails too
-    const double bound = *scale * largest_x / problem.point_scale;
+    const double bound = *scale * largest_x / problem.checked.point_scale;
     const double condition_miss = residual(problem, knots, x, {}, false);
     certified = bound <= guaranteed && condition_miss <= refine;
     if (certified) miss = std::max(bound, condition_miss);
@@ -570,8 +590,8 @@ Spline interpolate_as_given(const Points& points, int degree, const Boundary& bo
                                            : ""));
   }
   if (problem.periodic) coefficients_of(x, periodic_coefficients);
-  return Spline(degree, d, std::move(knots), problem.periodic ? std::move(periodic_coefficients) : std::move(x),
-                boundary);
+  return Spline(detail::Checked(), degree, d, std::move(knots),
+                problem.periodic ? std::move(periodic_coefficients) : std::move(x), boundary);
 }
 
 }  // namespace

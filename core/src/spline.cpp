@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -137,6 +138,16 @@ Spline::Spline(int degree, std::size_t dimension, detail::Vector<double>&& knots
   validate();
 }
 
+Spline::Spline(detail::Checked, int degree, std::size_t dimension, detail::Vector<double>&& knots,
+               detail::Vector<double>&& coefficients, Boundary boundary)
+    : degree_(degree),
+      dimension_(dimension),
+      knots_(std::move(knots)),
+      coefficients_(std::move(coefficients)),
+      boundary_(std::move(boundary)) {
+  assert((validate(), true));
+}
+
 void Spline::validate() const {
   if (degree_ < 1 || degree_ > max_degree) {
     throw Error(ErrorKind::parameter,
@@ -148,8 +159,9 @@ void Spline::validate() const {
     throw Error(ErrorKind::data, "a degree-" + std::to_string(degree_) + " spline needs at least " +
                                      std::to_string(2 * n + 2) + " knots, got " + std::to_string(knots_.size()));
   }
-  const bool knots_fine =
-      scan_magnitudes(knots_).all_finite && gaps_at_least(knots_, std::numeric_limits<double>::denorm_min());
+  // Increasing with finite ends is increasing and finite (a NaN fails a comparison).
+  const bool knots_fine = std::isfinite(knots_.front()) && std::isfinite(knots_.back()) &&
+                          gaps_at_least(knots_, std::numeric_limits<double>::denorm_min());
   for (std::size_t i = 0; i < (knots_fine ? 0 : knots_.size()); ++i) {  // only to name what is wrong
     if (!std::isfinite(knots_[i])) {
       throw Error(ErrorKind::data, "knot " + std::to_string(i) + " = " + format_number(knots_[i]) + " is not finite",

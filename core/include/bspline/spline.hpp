@@ -30,6 +30,13 @@ void require_inside(std::span<const double> t, double a, double b);
 Extrapolation parse_extrapolation(std::string_view name);
 std::string_view to_string(Extrapolation mode);
 
+namespace detail {
+// The tag of Spline's constructor for parts the core has just computed and checked itself.
+struct Checked {
+  explicit Checked() = default;
+};
+}  // namespace detail
+
 class Spline {
  public:
   // Takes a spline's parts: knots lambda_0..lambda_{m+2n}, strictly increasing and finite;
@@ -42,6 +49,10 @@ class Spline {
   // The same, taking over arrays in the core's own storage (no copy).
   Spline(int degree, std::size_t dimension, detail::Vector<double>&& knots, detail::Vector<double>&& coefficients,
          Boundary boundary);
+  // The same for parts that interpolate() has computed and checked: validation happens once, at
+  // the public entry point, so they are not scanned again (asserted in debug builds).
+  Spline(detail::Checked, int degree, std::size_t dimension, detail::Vector<double>&& knots,
+         detail::Vector<double>&& coefficients, Boundary boundary);
 
   int degree() const noexcept { return degree_; }
   std::size_t dimension() const noexcept { return dimension_; }
