@@ -7,7 +7,11 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <future>
 #include <iterator>
+#include <optional>
+#include <string>
+#include <system_error>
 #include <vector>
 
 #include "bspline/basis.hpp"
@@ -97,19 +101,49 @@ void warn_float32_resolution(const Spline& spline) {
 
 // The Vulkan device for --device, or nothing for the CPU. `auto` falls back to the CPU with a
 // one-line note when there is no loader or no device; gpu and gpu:N make that an error.
-std::optional<vulkan::Context> open_device(const std::string& device) {
-  if (device == "cpu") return std::nullopt;
+struct DeviceChoice {
+  std::optional<vulkan::Context> context;
+  std::string fallback_note;  // why `auto` evaluates on the CPU, if it does
+};
+
+DeviceChoice open_device(const std::string& device) {
+  if (device == "cpu") return {};
   vulkan::ContextOptions context_options;
   context_options.device = device.starts_with("gpu:") ? device.substr(4) : "auto";
   try {
-    return std::optional<vulkan::Context>(std::in_place, context_options);
+    return {std::optional<vulkan::Context>(std::in_place, context_options), {}};
   } catch (const vulkan::VulkanError& e) {
     const bool absent = e.failure() == vulkan::Failure::no_loader || e.failure() == vulkan::Failure::no_device;
     if (device != "auto" || !absent) throw;
-    std::fprintf(stderr, "bspline: note: %s; evaluating on the CPU\n", e.what());
-    return std::nullopt;
+    return {std::nullopt, e.what()};
   }
 }
+
+// Opens the device on a second thread while the caller loads and fits the points: creating a
+// Vulkan instance loads the drivers, which takes about as long as fitting 10^6 points. Where no
+// thread can be started, it opens when asked for.
+class DeviceOpening {
+ public:
+  explicit DeviceOpening(const std::string& device) : device_(device) {
+    if (device == "cpu") return;
+    try {
+      opening_ = std::async(std::launch::async, open_device, device);
+    } catch (const std::system_error&) {
+    }
+  }
+  // The device, with `auto`'s note (if any) on stderr. Rethrows what opening it threw.
+  std::optional<vulkan::Context> get() {
+    DeviceChoice choice = opening_.valid() ? opening_.get() : open_device(device_);
+    if (!choice.fallback_note.empty()) {
+      std::fprintf(stderr, "bspline: note: %s; evaluating on the CPU\n", choice.fallback_note.c_str());
+    }
+    return std::move(choice.context);
+  }
+
+ private:
+  std::string device_;
+  std::future<DeviceChoice> opening_;
+};
 
 }  // namespace
 
@@ -160,6 +194,7 @@ void run_sample(const SampleOptions& options) {
   const std::optional<std::pair<double, double>> range =
       options.range ? std::optional(parse_range(*options.range)) : std::nullopt;
 
+  DeviceOpening opening(options.device);
   const Spline spline = load_spline(options.source);
   const Extrapolation how = mode.value_or(spline.default_extrapolation());
   std::vector<double> positions;  // --at
@@ -191,7 +226,7 @@ void run_sample(const SampleOptions& options) {
   check_space(options.output, format, total, spline.dimension());
 
   // Where to evaluate, settled before the output file exists.
-  std::optional<vulkan::Context> device = open_device(options.device);
+  std::optional<vulkan::Context> device = opening.get();
   const vulkan::Precision precision =
       options.precision == "f32" || (device && !options.precision && !device->info().float64) ? vulkan::Precision::f32
                                                                                               : vulkan::Precision::f64;
@@ -210,13 +245,14 @@ void run_sample(const SampleOptions& options) {
     }
     // numpy.linspace's rule: i * step + a, and exactly b at the end.
     for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<double>(first + i) * step + a;
-    if (first + t.size() == total && total > 1) t.back() = b;
+    if (!t.empty() && first + t.size() == total && total > 1) t.back() = b;
   };
   const std::size_t chunk = std::min(total, evaluator ? evaluator->chunk_samples() : chunk_samples);
-  std::vector<double> t(chunk);
+  // The device computes its own positions: the host works them out only for formats that hold them.
+  std::vector<double> t(!evaluator || writer.writes_positions() ? chunk : 0);
   if (evaluator) {
     const vulkan::SampleSink sink = [&](std::size_t first, std::span<const double> values) {
-      const std::span<double> chunk_t(t.data(), values.size() / spline.dimension());
+      const std::span<double> chunk_t(t.data(), t.empty() ? 0 : values.size() / spline.dimension());
       positions_of(first, chunk_t);
       writer.write(chunk_t, values);
     };

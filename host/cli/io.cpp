@@ -198,7 +198,9 @@ PointTable parse_points(const std::string& path, std::string_view bytes) {
 
 PointTable read_points(const std::string& path) { return parse_points(path, read_file(path)); }
 
-std::vector<double> read_sample_positions(const std::string& path) { return parse_sample_positions(path, read_file(path)); }
+std::vector<double> read_sample_positions(const std::string& path) {
+  return parse_sample_positions(path, read_file(path));
+}
 
 std::vector<double> parse_sample_positions(const std::string& path, std::string_view text) {
   std::vector<double> positions;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cassert>
 #include <cctype>
 #include <cerrno>
 #include <csignal>
@@ -172,6 +173,7 @@ SampleWriter::SampleWriter(OutputFile& file, SampleFormat format, std::size_t di
 
 void SampleWriter::write(std::span<const double> t, std::span<const double> values) {
   const std::size_t d = dimension_;
+  assert(!writes_positions() || t.size() * d == values.size());
   buffer_.clear();
   switch (format_) {
     case SampleFormat::csv:

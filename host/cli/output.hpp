@@ -50,8 +50,10 @@ class SampleWriter {
   // `header` the CSV comment line (without '#').
   SampleWriter(OutputFile& file, SampleFormat format, std::size_t dimension, std::size_t total,
                std::string_view header);
-  // values: t.size() rows of `dimension` values.
+  // values: rows of `dimension` values, one per sample; t: the samples' positions, which only
+  // formats that hold them read (see writes_positions(); the others take an empty t).
   void write(std::span<const double> t, std::span<const double> values);
+  bool writes_positions() const { return format_ == SampleFormat::csv || format_ == SampleFormat::npy; }
 
  private:
   OutputFile& file_;
