@@ -52,6 +52,18 @@ void deallocate(void* p, std::size_t bytes) noexcept {
   std::free(p);
 }
 
+void advise_huge_pages(void* p, std::size_t bytes) noexcept {
+#if defined(__linux__)
+  const auto start = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t first = (start + huge_page - 1) / huge_page * huge_page;
+  const std::uintptr_t last = (start + bytes) / huge_page * huge_page;
+  if (p != nullptr && last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
 ZeroedArray::ZeroedArray(std::size_t count)
     : data_(static_cast<double*>(allocate_zeroed(count * sizeof(double)))), size_(count) {}
 

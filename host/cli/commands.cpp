@@ -151,7 +151,7 @@ Spline load_spline(const SplineSource& source) {
   if (!source.spline_file.empty()) {
     if (!source.input.empty()) throw usage("give either INPUT or --spline FILE, not both");
     if (source.degree || source.boundary) throw usage("--degree and --bc apply to INPUT points, not to --spline");
-    return spline_from_json(source.spline_file, read_file(source.spline_file));
+    return spline_from_json(source.spline_file, std::string(view(read_file(source.spline_file))));
   }
   if (source.input.empty()) throw usage("no input: give a points file (INPUT) or --spline FILE.json");
   const int degree = source.degree.value_or(3);

@@ -19,14 +19,14 @@ Error data_error(const std::string& message) { return Error(ErrorKind::data, mes
 
 }  // namespace
 
-std::string read_file(const std::string& path) {
+FileBytes read_file(const std::string& path) {
   // A folder opens as a stream on Linux, and reports an absurd size.
   if (std::error_code ignored; std::filesystem::is_directory(path, ignored)) {
     throw data_error(path + ": is a folder, not a file");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw data_error(path + ": cannot open: " + std::strerror(errno));
-  std::string text;
+  FileBytes text;
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   if (size >= 0) {  // a regular file: one read
@@ -196,10 +196,10 @@ PointTable parse_points(const std::string& path, std::string_view bytes) {
   return has_extension(path, ".npy") ? parse_npy_points(path, bytes) : parse_text_points(path, bytes);
 }
 
-PointTable read_points(const std::string& path) { return parse_points(path, read_file(path)); }
+PointTable read_points(const std::string& path) { return parse_points(path, view(read_file(path))); }
 
 std::vector<double> read_sample_positions(const std::string& path) {
-  return parse_sample_positions(path, read_file(path));
+  return parse_sample_positions(path, view(read_file(path)));
 }
 
 std::vector<double> parse_sample_positions(const std::string& path, std::string_view text) {

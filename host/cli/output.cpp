@@ -174,21 +174,21 @@ SampleWriter::SampleWriter(OutputFile& file, SampleFormat format, std::size_t di
 void SampleWriter::write(std::span<const double> t, std::span<const double> values) {
   const std::size_t d = dimension_;
   assert(!writes_positions() || t.size() * d == values.size());
-  buffer_.clear();
+  text_.clear();
   switch (format_) {
     case SampleFormat::csv:
       for (std::size_t i = 0; i < t.size(); ++i) {
-        append_number(buffer_, t[i]);
+        append_number(text_, t[i]);
         for (std::size_t k = 0; k < d; ++k) {
-          buffer_ += ',';
-          append_number(buffer_, values[i * d + k]);
+          text_ += ',';
+          append_number(text_, values[i * d + k]);
         }
-        buffer_ += '\n';
+        text_ += '\n';
       }
       break;
     case SampleFormat::f32: {
-      buffer_.resize(values.size() * sizeof(float));
-      char* out = buffer_.data();
+      binary_.resize(values.size() * sizeof(float));
+      char* out = binary_.data();
       for (std::size_t i = 0; i < values.size(); ++i) {
         const auto v = static_cast<float>(values[i]);
         std::memcpy(out + i * sizeof(float), &v, sizeof(float));
@@ -196,18 +196,20 @@ void SampleWriter::write(std::span<const double> t, std::span<const double> valu
       break;
     }
     case SampleFormat::f64:
-      buffer_.assign(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(double));
+      binary_.assign(reinterpret_cast<const char*>(values.data()),
+                     reinterpret_cast<const char*>(values.data() + values.size()));
       break;
     case SampleFormat::npy:
-      buffer_.resize(t.size() * (d + 1) * sizeof(double));
+      binary_.resize(t.size() * (d + 1) * sizeof(double));
       for (std::size_t i = 0; i < t.size(); ++i) {
-        char* row = buffer_.data() + i * (d + 1) * sizeof(double);
+        char* row = binary_.data() + i * (d + 1) * sizeof(double);
         std::memcpy(row, &t[i], sizeof(double));
         std::memcpy(row + sizeof(double), values.data() + i * d, d * sizeof(double));
       }
       break;
   }
-  file_.write(buffer_);
+  file_.write(format_ == SampleFormat::csv ? std::string_view(text_)
+                                           : std::string_view(binary_.data(), binary_.size()));
 }
 
 }  // namespace bspline::cli

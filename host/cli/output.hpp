@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include "bspline/detail/memory.hpp"
+
 namespace bspline::cli {
 
 // An output destination: "-" (or empty) is stdout; a path is written through a temporary file
@@ -59,7 +61,8 @@ class SampleWriter {
   OutputFile& file_;
   SampleFormat format_;
   std::size_t dimension_;
-  std::string buffer_;
+  std::string text_;             // CSV
+  detail::Vector<char> binary_;  // .f32, .f64, .npy (a chunk is megabytes: huge pages)
 };
 
 }  // namespace bspline::cli

@@ -120,10 +120,10 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
   reals.reserve(curves_.size() * detail::curve_reals);
   std::size_t samples = 0;
   std::size_t elements = 0;  // the next free element of the output
-  const std::size_t max_samples = std::min<std::size_t>(
-      static_cast<std::size_t>(context_->info().max_workgroup_count_x) * options_.workgroup_size *
-          options_.samples_per_invocation,
-      std::numeric_limits<std::uint32_t>::max());
+  const std::size_t max_samples =
+      std::min<std::size_t>(static_cast<std::size_t>(context_->info().max_workgroup_count_x) * options_.workgroup_size *
+                                options_.samples_per_invocation,
+                            std::numeric_limits<std::uint32_t>::max());
   for (std::size_t i = 0; i < curves_.size(); ++i) {
     const Curve& curve = curves_[i];
     const CurveRequest& request = requests[i];

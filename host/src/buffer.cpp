@@ -4,6 +4,8 @@
 
 #include <utility>
 
+#include "bspline/detail/memory.hpp"
+
 namespace bspline::vulkan {
 
 Buffer::Buffer(const Context& context, VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible)
@@ -26,7 +28,12 @@ Buffer::Buffer(const Context& context, VkDeviceSize size, VkBufferUsageFlags usa
                      : context.memory_type(requirements.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, 0);
     check(vk.vkAllocateMemory(context.device(), &allocate, nullptr, &memory_), "vkAllocateMemory");
     check(vk.vkBindBufferMemory(context.device(), buffer_, memory_, 0), "vkBindBufferMemory");
-    if (host_visible) check(vk.vkMapMemory(context.device(), memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
+    if (host_visible) {
+      check(vk.vkMapMemory(context.device(), memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
+      // Drivers whose device memory is plain host memory (lavapipe) map it in 4 KiB pages;
+      // first touched in huge pages instead, a chunk's buffers fault ~500x less.
+      detail::advise_huge_pages(mapped_, static_cast<std::size_t>(requirements.size));
+    }
   } catch (...) {
     release();
     throw;

@@ -319,8 +319,8 @@ Context::Context(const AdoptedDevice& adopted) : adopted_(true) {
   std::vector<VkQueueFamilyProperties> families(family_count);
   vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &family_count, families.data());
   if (queue_family_ >= family_count || (families[queue_family_].queueFlags & VK_QUEUE_COMPUTE_BIT) == 0) {
-    throw VulkanError(Failure::unsupported, "the adopted queue family " + std::to_string(queue_family_) +
-                                                " of '" + info_.name + "' has no compute");
+    throw VulkanError(Failure::unsupported, "the adopted queue family " + std::to_string(queue_family_) + " of '" +
+                                                info_.name + "' has no compute");
   }
   table_ = std::make_unique<VolkDeviceTable>();
   volkLoadDeviceTable(table_.get(), device_);

@@ -267,8 +267,8 @@ Placement Evaluator::record(VkCommandBuffer command, const RecordTarget& target,
                                           std::to_string(chunk_samples_) + " (use evaluate_uniform to stream)");
   }
   if (target.tangents && order != 0) {
-    throw Error(ErrorKind::parameter, "tangents come with the positions (derivative order 0), not order " +
-                                          std::to_string(order));
+    throw Error(ErrorKind::parameter,
+                "tangents come with the positions (derivative order 0), not order " + std::to_string(order));
   }
   if (target.offset % real_size_ != 0) {
     throw Error(ErrorKind::parameter, "buffer offset " + std::to_string(target.offset) + " is not a multiple of " +

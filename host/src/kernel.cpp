@@ -54,9 +54,8 @@ constexpr std::uint32_t sets_per_pool = 8;
 }  // namespace
 
 std::array<std::uint32_t, curve_ints> ints_row(const JobConstants& j) {
-  return {j.degree,      j.dimension, j.intervals,    j.knot_base,    j.coefficient_base,
-          j.periodic,    j.extrapolation, j.output_base, j.stride,     j.tangent_base,
-          j.sample_start, j.total_lo,  j.total_hi};
+  return {j.degree,      j.dimension, j.intervals,    j.knot_base,    j.coefficient_base, j.periodic, j.extrapolation,
+          j.output_base, j.stride,    j.tangent_base, j.sample_start, j.total_lo,         j.total_hi};
 }
 
 std::array<double, curve_reals> reals_row(const JobConstants& j) {
@@ -103,9 +102,9 @@ void run_once(const Context& context, VkCommandBuffer command, VkFence fence,
   VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   check(vk.vkBeginCommandBuffer(command, &begin), "vkBeginCommandBuffer");
-  const Barrier anything{VK_PIPELINE_STAGE_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_HOST_BIT,
-                         VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT | VK_ACCESS_HOST_READ_BIT |
-                             VK_ACCESS_HOST_WRITE_BIT};
+  const Barrier anything{
+      VK_PIPELINE_STAGE_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_HOST_BIT,
+      VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT | VK_ACCESS_HOST_READ_BIT | VK_ACCESS_HOST_WRITE_BIT};
   try {
     body(command, {anything, anything});
   } catch (...) {
@@ -193,9 +192,9 @@ VkPipeline Kernel::pipeline(const Specialization& constants) {
   const auto found = pipelines_.find(constants);
   if (found != pipelines_.end()) return found->second;
   const auto start = std::chrono::steady_clock::now();
-  const std::int32_t values[9] = {constants.degree,     constants.dimension,     constants.derivative,
-                                  constants.workgroup,  constants.run,           constants.max_degree,
-                                  constants.max_dimension, constants.batch,      constants.tangents};
+  const std::int32_t values[9] = {constants.degree,        constants.dimension, constants.derivative,
+                                  constants.workgroup,     constants.run,       constants.max_degree,
+                                  constants.max_dimension, constants.batch,     constants.tangents};
   VkSpecializationMapEntry entries[9];
   for (std::uint32_t i = 0; i < 9; ++i) entries[i] = {i, i * 4, 4};
   VkSpecializationInfo specialization{9, entries, sizeof values, values};

@@ -1,7 +1,8 @@
 // Internal: memory for the big arrays of a fit (band, knots, coefficients). Large blocks come
 // straight from the kernel as anonymous mappings that ask for transparent huge pages, which
 // spares the ~500x more page faults of 4 KiB pages: on virtual machines those faults cost
-// more than the whole LU. Small blocks come from calloc. Either way the memory is zeroed.
+// more than the whole LU (~10 us each on the project's machine, 0.1 s for 40 MB). Small blocks come from calloc. Either
+// way the memory is zeroed.
 #pragma once
 
 #include <cstddef>
@@ -11,6 +12,11 @@ namespace bspline::detail {
 
 void* allocate_zeroed(std::size_t bytes);
 void deallocate(void* p, std::size_t bytes) noexcept;
+
+// Asks for transparent huge pages over the whole 2 MiB pages inside [p, p + bytes), memory that
+// someone else mapped (a Vulkan driver's host-visible allocation) and that nothing has touched
+// yet. A hint only: where the kernel refuses (a device mapping, no THP), nothing changes.
+void advise_huge_pages(void* p, std::size_t bytes) noexcept;
 
 // A std::allocator replacement over allocate_zeroed.
 template <typename T>

@@ -16,6 +16,7 @@
 #include <tuple>
 #include <vector>
 
+#include "bspline/detail/memory.hpp"
 #include "bspline/spline.hpp"
 #include "bspline/vulkan/buffer.hpp"
 #include "bspline/vulkan/context.hpp"
@@ -29,7 +30,7 @@ enum class Precision { f32, f64 };
 enum class Kernel { evaluate, write_only };
 
 struct EvaluatorOptions {
-  std::size_t chunk_samples = 0;       // 0: as large as the limits and `chunk_bytes` allow
+  std::size_t chunk_samples = 0;      // 0: as large as the limits and `chunk_bytes` allow
   std::size_t chunk_bytes = 8 << 20;  // per output buffer (two are in flight)
   std::uint32_t workgroup_size = 64;
   std::uint32_t samples_per_invocation = 32;  // consecutive samples one invocation evaluates
@@ -73,7 +74,7 @@ struct RecordTarget {
   VkBuffer buffer = VK_NULL_HANDLE;  // with VK_BUFFER_USAGE_STORAGE_BUFFER_BIT
   VkDeviceSize offset = 0;           // a multiple of the value size (4 for f32, 8 for f64)
   Layout layout = Layout::std430;
-  bool tangents = false;             // also f' after the positions (derivative order 0 only)
+  bool tangents = false;  // also f' after the positions (derivative order 0 only)
 };
 
 // A stage and access of the caller's use of the buffer, for a barrier record() adds.
@@ -169,8 +170,8 @@ class Evaluator {
   VkCommandPool command_pool_ = VK_NULL_HANDLE;
   std::vector<std::unique_ptr<Slot>> slots_;
   std::map<std::tuple<VkBuffer, VkDeviceSize, VkDeviceSize>, VkDescriptorSet> target_sets_;
-  std::vector<VkDescriptorSet> spare_sets_;  // from forget(), rewritten before reuse
-  std::vector<double> converted_;            // f32 chunk values as doubles
+  std::vector<VkDescriptorSet> spare_sets_;    // from forget(), rewritten before reuse
+  bspline::detail::Vector<double> converted_;  // f32 chunk values as doubles (huge pages)
   EvaluatorStats stats_;
 };
 
