@@ -53,7 +53,7 @@ layout(push_constant) uniform Job {
   uint count;         // samples in this dispatch (all curves)
   uint first_lo;      // index of the dispatch's first sample in the whole job (64 bits)
   uint first_hi;
-  uint explicit_positions;  // 1: t from positions[], 0: the uniform grid
+  uint explicit_positions;  // 1: t from positions[] (read as evaluate.comp's EXPLICIT specialization)
   uint curves;        // batches: curves in the table
 }
 job;

@@ -19,6 +19,12 @@ layout(constant_id = 5) const int MAX_DEGREE = 3;
 layout(constant_id = 6) const int MAX_DIMENSION = 1;
 layout(constant_id = 7) const int BATCH = 0;
 layout(constant_id = 8) const int TANGENTS = 0;  // 1: also f' (DERIVATIVE = 0), at tangent_base
+// Invocations that interleave their runs: lane l of a team of LANES takes samples l, l + LANES,
+// ... of the team's LANES * RUN consecutive ones. With LANES the device's SIMD width (its
+// subgroup size), the lanes of one SIMD vector evaluate neighbouring samples, which share a
+// span and leave it together. 1: each invocation takes RUN consecutive samples.
+layout(constant_id = 9) const int LANES = 1;
+layout(constant_id = 10) const int EXPLICIT = 0;  // 1: t from positions[], 0: the uniform grid
 
 const int RECIPROCALS = MAX_DEGREE * (MAX_DEGREE + 1) / 2;
 
@@ -116,22 +122,76 @@ REAL not_a_number() {
 #endif
 }
 
+// Sample g of `curve`: its position after the extrapolation rule (the seam of a periodic
+// spline taken to t_0), or `outside` when it gets NaN (Extrapolation::nan).
+REAL sample_position(Curve curve, uint g, out bool outside) {
+  const REAL a = curve.domain_a;
+  const REAL b = curve.domain_b;
+  const uint local = g - curve.sample_start;
+  // The sample position, as the CPU computes it (numpy.linspace's rule for the grid).
+  precise REAL x;
+  if (EXPLICIT != 0) {  // a specialization: lavapipe would run the load even where not taken
+    x = positions[g];
+  } else {
+    const uint lo = job.first_lo + local;
+    const uint hi = job.first_hi + (lo < local ? 1u : 0u);  // carry
+    const bool several = curve.total_hi > 0u || curve.total_lo > 1u;
+    if (several && lo == curve.total_lo - 1u && hi == curve.total_hi - (curve.total_lo == 0u ? 1u : 0u)) {
+      x = curve.range_b;
+    } else {
+      const REAL index = REAL(hi) * REAL(4294967296.0) + REAL(lo);
+      x = index * curve.step + curve.range_a;
+    }
+  }
+  outside = false;
+  if (!(x >= a && x <= b)) {  // outside, or NaN
+    if (curve.extrapolation == NAN_OUTSIDE) {
+      outside = true;
+      x = a;  // any position: its value is replaced
+    } else if (curve.extrapolation == CLAMP) {
+      x = x < a ? a : (x > b ? b : x);
+    } else if (curve.extrapolation == PERIODIC) {
+      const REAL period = b - a;
+      precise REAL r = x - a;
+      r = r - period * trunc(r / period);  // fmod
+      x = a + r;
+      if (x < a) x += period;
+    }
+  }
+  if (x == b && curve.periodic != 0u) x = a;  // exact periodicity at the seam
+  return x;
+}
+
+// The first sample of the batch curve after `index` (none: the largest uint).
+uint next_curve_start(uint index) {
+  return BATCH != 0 && index + 1u < job.curves ? curve_ints[(index + 1u) * CURVE_INTS + 10u] : 0xffffffffu;
+}
+
 void main() {
-  const uint first_sample = gl_GlobalInvocationID.x * uint(RUN);
+  const uint team = gl_LocalInvocationID.x / uint(LANES);
+  const uint first_sample = (gl_WorkGroupID.x * gl_WorkGroupSize.x + team * uint(LANES)) * uint(RUN) +
+                            gl_LocalInvocationID.x % uint(LANES);
   if (first_sample >= job.count) return;
   uint curve_index = BATCH != 0 ? curve_of(first_sample) : 0u;
   Curve curve = load_curve(curve_index);
+  uint next_start = next_curve_start(curve_index);
   uint hint = uint(DEGREE > 0 ? DEGREE : curve.degree);
   uint cached_span = 0xffffffffu;  // the span whose knots, coefficients and reciprocals are cached
   REAL inverse[RECIPROCALS > 0 ? RECIPROCALS : 1];
   REAL lambda[2 * MAX_DEGREE];
   REAL c[(MAX_DEGREE + 1) * MAX_DIMENSION];
-  for (int s = 0; s < RUN; ++s) {
-    const uint g = first_sample + uint(s);
+  // One span per pass of the outer loop; the inner loop evaluates the run's samples that lie in
+  // it and reads no memory. On SIMD-on-CPU devices (lavapipe) every branch of the code runs for
+  // all lanes, taken or not, so the span's loads sit where they run once per span instead of
+  // once per sample.
+  int s = 0;
+  while (s < RUN) {
+    uint g = first_sample + uint(s * LANES);
     if (g >= job.count) return;
     if (BATCH != 0) {
-      while (curve_index + 1u < job.curves && g >= curve_ints[(curve_index + 1u) * CURVE_INTS + 10u]) {
+      while (g >= next_start) {
         curve = load_curve(++curve_index);
+        next_start = next_curve_start(curve_index);
         hint = uint(DEGREE > 0 ? DEGREE : curve.degree);
         cached_span = 0xffffffffu;
       }
@@ -139,65 +199,23 @@ void main() {
     // Fixed by specialization where the pipeline has one degree and dimension: constant loops.
     const int n = DEGREE > 0 ? DEGREE : curve.degree;
     const int d = DIMENSION > 0 ? DIMENSION : curve.dimension;
-    const REAL a = curve.domain_a;
-    const REAL b = curve.domain_b;
     const uint first_span = uint(n);
     const uint last_span = first_span + curve.intervals - 1u;
-    const uint local = g - curve.sample_start;
     // A batch's table is relative to the target's start, job.output_base.
     const uint batch_base = BATCH != 0 ? job.output_base : 0u;
-    const uint out_base = batch_base + curve.output_base + local * curve.stride;
-    const uint tangent_out = batch_base + curve.tangent_base + local * curve.stride;
-
-    // The sample position, as the CPU computes it (numpy.linspace's rule for the grid).
-    precise REAL x;
-    if (job.explicit_positions != 0u) {
-      x = positions[g];
-    } else {
-      const uint lo = job.first_lo + local;
-      const uint hi = job.first_hi + (lo < local ? 1u : 0u);  // carry
-      const bool several = curve.total_hi > 0u || curve.total_lo > 1u;
-      if (several && lo == curve.total_lo - 1u && hi == curve.total_hi - (curve.total_lo == 0u ? 1u : 0u)) {
-        x = curve.range_b;
-      } else {
-        const REAL index = REAL(hi) * REAL(4294967296.0) + REAL(lo);
-        x = index * curve.step + curve.range_a;
-      }
-    }
-
-    if (!(x >= a && x <= b)) {  // outside, or NaN
-      if (curve.extrapolation == NAN_OUTSIDE) {
-        for (int k = 0; k < d; ++k) {
-          values[out_base + uint(k)] = not_a_number();
-          if (TANGENTS != 0) values[tangent_out + uint(k)] = not_a_number();
-        }
-        continue;
-      }
-      if (curve.extrapolation == CLAMP) {
-        x = x < a ? a : (x > b ? b : x);
-      } else if (curve.extrapolation == PERIODIC) {
-        const REAL period = b - a;
-        precise REAL r = x - a;
-        r = r - period * trunc(r / period);  // fmod
-        x = a + r;
-        if (x < a) x += period;
-      }
-    }
-    if (DERIVATIVE > n) {  // above the degree: zero (outside, after the extrapolation rule)
-      for (int k = 0; k < d; ++k) values[out_base + uint(k)] = REAL(0);
-      continue;
-    }
-    if (x == b && curve.periodic != 0u) x = a;  // exact periodicity at the seam
+    bool outside;
+    REAL x = sample_position(curve, g, outside);
 
     // The span: the previous sample's, or the next one, read from the cached knots (lambda[n-1]
-    // is l_j); else a search from where t would lie if the knots were uniform.
+    // is l_j; the next span's end l_{j+2} is cached from degree 2 on); else a search from where
+    // t would lie if the knots were uniform.
     uint j;
     if (cached_span == hint && x >= lambda[n - 1] && (x < lambda[n] || hint == last_span)) {
       j = hint;
-    } else if (cached_span == hint && hint < last_span && x >= lambda[n] && x < lambda[n + 1]) {
+    } else if (n >= 2 && cached_span == hint && hint < last_span && x >= lambda[n] && x < lambda[n + 1]) {
       j = hint + 1u;
     } else {
-      const REAL guess = (x - a) * (REAL(curve.intervals) / (b - a));
+      const REAL guess = (x - curve.domain_a) * (REAL(curve.intervals) / (curve.domain_b - curve.domain_a));
       j = find_span(x, guess > REAL(0) ? first_span + uint(min(guess, REAL(curve.intervals - 1u))) : first_span,
                     curve.knot_base, first_span, last_span);
     }
@@ -216,49 +234,62 @@ void main() {
       cached_span = j;
     }
 
-    // basis_functions(): the triangle, value levels then derivative levels. With TANGENTS the
-    // last level is run both ways: N the values, T the first derivatives.
-    precise REAL N[MAX_DEGREE + 1];
-    precise REAL T[MAX_DEGREE + 1];
-    N[0] = REAL(1);
-    const int value_levels = n - DERIVATIVE;
-    int level = 0;
-    for (int p = 1; p <= n; level += p, ++p) {
-      if (TANGENTS != 0 && p == n) {
+    for (;;) {
+      // basis_functions(): the triangle, value levels then derivative levels. With TANGENTS the
+      // last level is run both ways: N the values, T the first derivatives.
+      precise REAL N[MAX_DEGREE + 1];
+      precise REAL T[MAX_DEGREE + 1];
+      N[0] = REAL(1);
+      const int value_levels = n - DERIVATIVE;
+      int level = 0;
+      for (int p = 1; p <= n; level += p, ++p) {
+        if (TANGENTS != 0 && p == n) {
+          precise REAL saved = REAL(0);
+          for (int r = 0; r < p; ++r) {
+            precise REAL temp = REAL(p) * N[r] * inverse[level + r];
+            T[r] = saved - temp;
+            saved = temp;
+          }
+          T[p] = saved;
+        }
         precise REAL saved = REAL(0);
-        for (int r = 0; r < p; ++r) {
-          precise REAL temp = REAL(p) * N[r] * inverse[level + r];
-          T[r] = saved - temp;
-          saved = temp;
+        if (p <= value_levels) {
+          for (int r = 0; r < p; ++r) {
+            precise REAL temp = N[r] * inverse[level + r];
+            N[r] = saved + (lambda[n + r] - x) * temp;
+            saved = (x - lambda[n + r - p]) * temp;
+          }
+        } else {
+          for (int r = 0; r < p; ++r) {
+            precise REAL temp = REAL(p) * N[r] * inverse[level + r];
+            N[r] = saved - temp;
+            saved = temp;
+          }
         }
-        T[p] = saved;
+        N[p] = saved;
       }
-      precise REAL saved = REAL(0);
-      if (p <= value_levels) {
-        for (int r = 0; r < p; ++r) {
-          precise REAL temp = N[r] * inverse[level + r];
-          N[r] = saved + (lambda[n + r] - x) * temp;
-          saved = (x - lambda[n + r - p]) * temp;
-        }
-      } else {
-        for (int r = 0; r < p; ++r) {
-          precise REAL temp = REAL(p) * N[r] * inverse[level + r];
-          N[r] = saved - temp;
-          saved = temp;
-        }
-      }
-      N[p] = saved;
-    }
 
-    for (int k = 0; k < d; ++k) {
-      precise REAL sum = REAL(0);
-      for (int r = 0; r <= n; ++r) sum += c[r * d + k] * N[r];
-      values[out_base + uint(k)] = sum;
-      if (TANGENTS != 0) {
-        precise REAL tangent = REAL(0);
-        for (int r = 0; r <= n; ++r) tangent += c[r * d + k] * T[r];
-        values[tangent_out + uint(k)] = tangent;
+      // NaN outside (Extrapolation::nan), else zero above the degree, else the sum.
+      const uint local = g - curve.sample_start;
+      const uint out_base = batch_base + curve.output_base + local * curve.stride;
+      const uint tangent_out = batch_base + curve.tangent_base + local * curve.stride;
+      for (int k = 0; k < d; ++k) {
+        precise REAL sum = REAL(0);
+        for (int r = 0; r <= n; ++r) sum += c[r * d + k] * N[r];
+        values[out_base + uint(k)] = outside ? not_a_number() : (DERIVATIVE > n ? REAL(0) : sum);
+        if (TANGENTS != 0) {
+          precise REAL tangent = REAL(0);
+          for (int r = 0; r <= n; ++r) tangent += c[r * d + k] * T[r];
+          values[tangent_out + uint(k)] = outside ? not_a_number() : tangent;
+        }
       }
+
+      // The next sample, while it lies in this span (or gets NaN) on the same curve.
+      ++s;
+      g = first_sample + uint(s * LANES);
+      if (s >= RUN || g >= job.count || (BATCH != 0 && g >= next_start)) break;
+      x = sample_position(curve, g, outside);
+      if (!outside && !(x >= lambda[n - 1] && (x < lambda[n] || j == last_span))) break;
     }
   }
 }

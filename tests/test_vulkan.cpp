@@ -17,8 +17,8 @@
 #include "bspline/vulkan/context.hpp"
 #include "bspline/vulkan/evaluator.hpp"
 #include "helpers.hpp"
-#include "vulkan_fixture.hpp"
 #include "oracles.hpp"
+#include "vulkan_fixture.hpp"
 
 using namespace bspline;
 using helpers::clamped_for;
@@ -228,6 +228,31 @@ TEST_F(Vulkan, SmallChunksGiveIdenticalResults) {
   EXPECT_EQ(one, 1u);
   EXPECT_EQ(many, (5003 + 6) / 7);
   EXPECT_EQ(whole, pieces);  // bit for bit
+}
+
+// Where the workgroup is a multiple of the subgroup, the lanes of a subgroup interleave their
+// runs (see shaders/evaluate.comp); a workgroup of 12 is not, and each invocation takes its own
+// consecutive samples. Degrees 1 and 3, every span change and both ends: the same bits.
+TEST_F(Vulkan, InterleavedLanesGiveTheSameSamplesAsOneRunEach) {
+  const std::vector<double> t = oracle::irregular_t(40, 12);
+  const std::vector<double> p = oracle::random_values(40 * 2, 13);
+  const Precision precision = context_->info().float64 ? Precision::f64 : Precision::f32;
+  for (int degree : {1, 3}) {
+    const Spline spline = interpolate({t, p, 2}, degree, Boundary::natural());
+    auto run = [&](std::uint32_t workgroup) {
+      EvaluatorOptions options;
+      options.workgroup_size = workgroup;
+      Evaluator evaluator(*context_, spline, precision, options);
+      std::vector<double> out;
+      evaluator.evaluate_uniform(
+          3001, t.front() - 0.5, t.back() + 0.5, 1, {},
+          [&](std::size_t, std::span<const double> v) { out.insert(out.end(), v.begin(), v.end()); });
+      const std::vector<double> at = evaluator.evaluate_at(positions_for(t, 7), 0);
+      out.insert(out.end(), at.begin(), at.end());
+      return out;
+    };
+    EXPECT_EQ(run(64), run(12)) << "degree " << degree;
+  }
 }
 
 TEST_F(Vulkan, StagedOutputEqualsDirectOutput) {

@@ -19,6 +19,7 @@ void run_devices() {
         static_cast<unsigned long long>(d.max_storage_buffer_range), d.max_workgroup_count_x, d.max_workgroup_size_x,
         d.max_workgroup_invocations);
     std::printf("  device-local memory %.1f GiB\n", static_cast<double>(d.device_local_bytes) / (1 << 30));
+    std::printf("  subgroupSize %u\n", d.subgroup_size);
   }
 }
 

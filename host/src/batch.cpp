@@ -227,15 +227,18 @@ void Batch::record(VkCommandBuffer command, BatchPlan& plan, VkBuffer buffer, Vk
   job.count = static_cast<std::uint32_t>(plan.samples_);
   job.curves = static_cast<std::uint32_t>(curves_.size());
   job.output_base = static_cast<std::uint32_t>((offset - base) / real_size_);
-  const detail::Specialization specialization{one_degree_ ? max_degree_ : 0,
-                                              one_dimension_ ? static_cast<std::int32_t>(max_dimension_) : 0,
-                                              plan.order_,
-                                              static_cast<std::int32_t>(options_.workgroup_size),
-                                              static_cast<std::int32_t>(options_.samples_per_invocation),
-                                              max_degree_,
-                                              static_cast<std::int32_t>(max_dimension_),
-                                              1,
-                                              plan.tangents_ ? 1 : 0};
+  const detail::Specialization specialization{
+      one_degree_ ? max_degree_ : 0,
+      one_dimension_ ? static_cast<std::int32_t>(max_dimension_) : 0,
+      plan.order_,
+      static_cast<std::int32_t>(options_.workgroup_size),
+      static_cast<std::int32_t>(options_.samples_per_invocation),
+      max_degree_,
+      static_cast<std::int32_t>(max_dimension_),
+      1,
+      plan.tangents_ ? 1 : 0,
+      detail::interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size),
+      0};
   detail::record_barrier(context_->table(), command, barriers.before, true);
   kernel_->record_dispatch(command, specialization, found->second, job);
   detail::record_barrier(context_->table(), command, barriers.after, false);

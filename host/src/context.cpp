@@ -114,6 +114,13 @@ DeviceInfo describe(VkPhysicalDevice device, std::uint32_t index) {
   info.max_workgroup_count_x = properties.limits.maxComputeWorkGroupCount[0];
   info.max_workgroup_size_x = properties.limits.maxComputeWorkGroupSize[0];
   info.max_workgroup_invocations = properties.limits.maxComputeWorkGroupInvocations;
+  if (vkGetPhysicalDeviceProperties2 != nullptr && properties.apiVersion >= VK_API_VERSION_1_1) {
+    VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+    VkPhysicalDeviceProperties2 properties2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+    properties2.pNext = &subgroup;
+    vkGetPhysicalDeviceProperties2(device, &properties2);
+    info.subgroup_size = std::max(subgroup.subgroupSize, 1u);
+  }
   for (std::uint32_t h = 0; h < memory.memoryHeapCount; ++h) {
     if (memory.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) {
       info.device_local_bytes = std::max(info.device_local_bytes, memory.memoryHeaps[h].size);

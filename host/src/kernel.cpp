@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iterator>
 #include <utility>
 
 #include "evaluate_f32.h"
@@ -192,12 +193,14 @@ VkPipeline Kernel::pipeline(const Specialization& constants) {
   const auto found = pipelines_.find(constants);
   if (found != pipelines_.end()) return found->second;
   const auto start = std::chrono::steady_clock::now();
-  const std::int32_t values[9] = {constants.degree,        constants.dimension, constants.derivative,
-                                  constants.workgroup,     constants.run,       constants.max_degree,
-                                  constants.max_dimension, constants.batch,     constants.tangents};
-  VkSpecializationMapEntry entries[9];
-  for (std::uint32_t i = 0; i < 9; ++i) entries[i] = {i, i * 4, 4};
-  VkSpecializationInfo specialization{9, entries, sizeof values, values};
+  const std::int32_t values[] = {
+      constants.degree,   constants.dimension,  constants.derivative,        constants.workgroup,
+      constants.run,      constants.max_degree, constants.max_dimension,     constants.batch,
+      constants.tangents, constants.lanes,      constants.explicit_positions};
+  constexpr std::uint32_t count = std::size(values);
+  VkSpecializationMapEntry entries[count];
+  for (std::uint32_t i = 0; i < count; ++i) entries[i] = {i, i * 4, 4};
+  VkSpecializationInfo specialization{count, entries, sizeof values, values};
   VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
   info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
   info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;

@@ -25,9 +25,15 @@ namespace bspline::vulkan::detail {
 // dimension and run.
 struct Specialization {
   std::int32_t degree = 0, dimension = 0, derivative = 0, workgroup = 64, run = 1, max_degree = 1, max_dimension = 1,
-               batch = 0, tangents = 0;
+               batch = 0, tangents = 0, lanes = 1, explicit_positions = 0;
   auto operator<=>(const Specialization&) const = default;
 };
+
+// The shader's LANES: invocations that interleave their runs, the device's subgroup size where
+// it divides the workgroup (see shaders/evaluate.comp), else 1.
+inline std::int32_t interleaved_lanes(std::uint32_t subgroup_size, std::uint32_t workgroup_size) {
+  return subgroup_size > 1 && workgroup_size % subgroup_size == 0 ? static_cast<std::int32_t>(subgroup_size) : 1;
+}
 
 // The push constants (shaders/common.glsl, `Job`), as doubles; converted to the shader's
 // precision when pushed.

@@ -60,6 +60,7 @@ struct DeviceInfo {
   std::uint32_t max_workgroup_count_x = 0;
   std::uint32_t max_workgroup_size_x = 0;
   std::uint32_t max_workgroup_invocations = 0;
+  std::uint32_t subgroup_size = 1;      // invocations that run in lockstep (lavapipe: its SIMD width)
   VkDeviceSize device_local_bytes = 0;  // the largest device-local heap
 };
 
