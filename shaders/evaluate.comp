@@ -25,6 +25,9 @@ layout(constant_id = 8) const int TANGENTS = 0;  // 1: also f' (DERIVATIVE = 0),
 // span and leave it together. 1: each invocation takes RUN consecutive samples.
 layout(constant_id = 9) const int LANES = 1;
 layout(constant_id = 10) const int EXPLICIT = 0;  // 1: t from positions[], 0: the uniform grid
+// The extrapolation mode of every sample (EXTEND .. PERIODIC), or -1: each curve's own (batches).
+// A specialization, because lavapipe runs every mode's code for every sample otherwise.
+layout(constant_id = 11) const int EXTRAPOLATION = -1;
 
 const int RECIPROCALS = MAX_DEGREE * (MAX_DEGREE + 1) / 2;
 
@@ -144,13 +147,14 @@ REAL sample_position(Curve curve, uint g, out bool outside) {
     }
   }
   outside = false;
-  if (!(x >= a && x <= b)) {  // outside, or NaN
-    if (curve.extrapolation == NAN_OUTSIDE) {
+  const uint mode = EXTRAPOLATION >= 0 ? uint(EXTRAPOLATION) : curve.extrapolation;
+  if (mode != EXTEND && !(x >= a && x <= b)) {  // outside, or NaN
+    if (mode == NAN_OUTSIDE) {
       outside = true;
       x = a;  // any position: its value is replaced
-    } else if (curve.extrapolation == CLAMP) {
+    } else if (mode == CLAMP) {
       x = x < a ? a : (x > b ? b : x);
-    } else if (curve.extrapolation == PERIODIC) {
+    } else if (mode == PERIODIC) {
       const REAL period = b - a;
       precise REAL r = x - a;
       r = r - period * trunc(r / period);  // fmod

@@ -238,7 +238,8 @@ void Batch::record(VkCommandBuffer command, BatchPlan& plan, VkBuffer buffer, Vk
       1,
       plan.tangents_ ? 1 : 0,
       detail::interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size),
-      0};
+      0,
+      -1};  // each curve's own extrapolation
   detail::record_barrier(context_->table(), command, barriers.before, true);
   kernel_->record_dispatch(command, specialization, found->second, job);
   detail::record_barrier(context_->table(), command, barriers.after, false);

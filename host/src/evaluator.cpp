@@ -213,12 +213,12 @@ detail::JobConstants Evaluator::job_constants(const Job& job) const {
   return constants;
 }
 
-detail::Specialization Evaluator::specialization(int order, bool tangents, bool explicit_positions) const {
+detail::Specialization Evaluator::specialization(const Job& job, bool tangents) const {
   const auto degree = static_cast<std::int32_t>(degree_);
   const auto dimension = static_cast<std::int32_t>(dimension_);
   return {degree,
           dimension,
-          order,
+          job.order,
           static_cast<std::int32_t>(options_.workgroup_size),
           static_cast<std::int32_t>(options_.samples_per_invocation),
           degree,
@@ -226,7 +226,8 @@ detail::Specialization Evaluator::specialization(int order, bool tangents, bool 
           0,
           tangents ? 1 : 0,
           detail::interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size),
-          explicit_positions ? 1 : 0};
+          job.explicit_positions ? 1 : 0,
+          static_cast<std::int32_t>(job.extrapolation)};
 }
 
 void Evaluator::evaluate_uniform(std::size_t count, double a, double b, int order, std::optional<Extrapolation> mode,
@@ -308,8 +309,7 @@ Placement Evaluator::record(VkCommandBuffer command, const RecordTarget& target,
   constants.tangent_base = static_cast<std::uint32_t>((where.tangents - base) / real_size_);
   constants.count = static_cast<std::uint32_t>(count);
   detail::record_barrier(context_->table(), command, barriers.before, true);
-  kernel_->record_dispatch(command, specialization(job.order, target.tangents, job.explicit_positions), found->second,
-                           constants);
+  kernel_->record_dispatch(command, specialization(job, target.tangents), found->second, constants);
   detail::record_barrier(context_->table(), command, barriers.after, false);
   stats_.pipeline_seconds = kernel_->pipeline_seconds();
   return where;
@@ -408,7 +408,7 @@ void Evaluator::record_and_submit(Slot& slot, const Job& job, std::size_t first,
   constants.first_lo = static_cast<std::uint32_t>(first64);
   constants.first_hi = static_cast<std::uint32_t>(first64 >> 32);
   constants.explicit_positions = job.explicit_positions ? 1u : 0u;
-  kernel_->record_dispatch(command, specialization(job.order, false, job.explicit_positions), slot.set, constants);
+  kernel_->record_dispatch(command, specialization(job, false), slot.set, constants);
   VkMemoryBarrier after{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   after.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
   if (slot.staging.handle() != VK_NULL_HANDLE) {

@@ -194,9 +194,9 @@ VkPipeline Kernel::pipeline(const Specialization& constants) {
   if (found != pipelines_.end()) return found->second;
   const auto start = std::chrono::steady_clock::now();
   const std::int32_t values[] = {
-      constants.degree,   constants.dimension,  constants.derivative,        constants.workgroup,
-      constants.run,      constants.max_degree, constants.max_dimension,     constants.batch,
-      constants.tangents, constants.lanes,      constants.explicit_positions};
+      constants.degree,   constants.dimension,  constants.derivative,         constants.workgroup,
+      constants.run,      constants.max_degree, constants.max_dimension,      constants.batch,
+      constants.tangents, constants.lanes,      constants.explicit_positions, constants.extrapolation};
   constexpr std::uint32_t count = std::size(values);
   VkSpecializationMapEntry entries[count];
   for (std::uint32_t i = 0; i < count; ++i) entries[i] = {i, i * 4, 4};

@@ -25,7 +25,7 @@ namespace bspline::vulkan::detail {
 // dimension and run.
 struct Specialization {
   std::int32_t degree = 0, dimension = 0, derivative = 0, workgroup = 64, run = 1, max_degree = 1, max_dimension = 1,
-               batch = 0, tangents = 0, lanes = 1, explicit_positions = 0;
+               batch = 0, tangents = 0, lanes = 1, explicit_positions = 0, extrapolation = -1;
   auto operator<=>(const Specialization&) const = default;
 };
 

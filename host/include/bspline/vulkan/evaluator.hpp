@@ -152,7 +152,7 @@ class Evaluator {
   Job make_job(double a, double b, std::size_t total, bool explicit_positions, int order,
                std::optional<Extrapolation> mode) const;
   detail::JobConstants job_constants(const Job& job) const;
-  detail::Specialization specialization(int order, bool tangents, bool explicit_positions) const;
+  detail::Specialization specialization(const Job& job, bool tangents) const;
 
   const Context* context_;
   Precision precision_;
