@@ -25,8 +25,9 @@ layout(constant_id = 8) const int TANGENTS = 0;  // 1: also f' (DERIVATIVE = 0),
 // span and leave it together. 1: each invocation takes RUN consecutive samples.
 layout(constant_id = 9) const int LANES = 1;
 layout(constant_id = 10) const int EXPLICIT = 0;  // 1: t from positions[], 0: the uniform grid
-// The extrapolation mode of every sample (EXTEND .. PERIODIC), or -1: each curve's own (batches).
-// A specialization, because lavapipe runs every mode's code for every sample otherwise.
+// The extrapolation mode of every sample (EXTEND .. PERIODIC), or -1: each curve's own (batches,
+// and explicit positions). A specialization for uniform grids, because lavapipe runs every
+// mode's code for every sample otherwise.
 layout(constant_id = 11) const int EXTRAPOLATION = -1;
 
 const int RECIPROCALS = MAX_DEGREE * (MAX_DEGREE + 1) / 2;

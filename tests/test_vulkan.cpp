@@ -118,7 +118,10 @@ TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
             spline.evaluate(x, cpu, order, mode);
             if (evaluator64) {
               worst64 = std::max(worst64, relative_difference(evaluator64->evaluate_at(x, order, mode), cpu, values));
-              // The uniform grid the shader computes itself, past both ends, against the CPU's.
+            }
+            // The uniform grid the shader computes itself, past both ends, against the CPU's: every
+            // order in the spline's default mode, every mode at order 0 (each a pipeline of its own).
+            if (evaluator64 && (mode == modes.front() || order == 0)) {
               const std::size_t samples = 301;
               const double a = t.front() - 1.5;
               const double b = t.back() + 1.5;

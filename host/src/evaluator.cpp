@@ -216,18 +216,13 @@ detail::JobConstants Evaluator::job_constants(const Job& job) const {
 detail::Specialization Evaluator::specialization(const Job& job, bool tangents) const {
   const auto degree = static_cast<std::int32_t>(degree_);
   const auto dimension = static_cast<std::int32_t>(dimension_);
-  return {degree,
-          dimension,
-          job.order,
-          static_cast<std::int32_t>(options_.workgroup_size),
-          static_cast<std::int32_t>(options_.samples_per_invocation),
-          degree,
-          dimension,
-          0,
-          tangents ? 1 : 0,
+  return {degree, dimension, job.order, static_cast<std::int32_t>(options_.workgroup_size),
+          static_cast<std::int32_t>(options_.samples_per_invocation), degree, dimension, 0, tangents ? 1 : 0,
           detail::interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size),
           job.explicit_positions ? 1 : 0,
-          static_cast<std::int32_t>(job.extrapolation)};
+          // Uniform grids, the dense jobs, get a pipeline per mode; explicit t reads the mode
+          // (a pipeline per mode there would multiply the pipelines for little).
+          job.explicit_positions ? -1 : static_cast<std::int32_t>(job.extrapolation)};
 }
 
 void Evaluator::evaluate_uniform(std::size_t count, double a, double b, int order, std::optional<Extrapolation> mode,
