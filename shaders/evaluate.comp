@@ -185,22 +185,12 @@ void main() {
   REAL inverse[RECIPROCALS > 0 ? RECIPROCALS : 1];
   REAL lambda[2 * MAX_DEGREE];
   REAL c[(MAX_DEGREE + 1) * MAX_DIMENSION];
-  // One span per pass of the outer loop; the inner loop evaluates the run's samples that lie in
-  // it and reads no memory. On SIMD-on-CPU devices (lavapipe) every branch of the code runs for
-  // all lanes, taken or not, so the span's loads sit where they run once per span instead of
-  // once per sample.
+  // One curve per pass of the outer loop (batches), one span per pass of the middle one; the
+  // inner loop evaluates the run's samples that lie in the span and reads no memory. On
+  // SIMD-on-CPU devices (lavapipe) every branch of the code runs for all lanes, taken or not, so
+  // a curve's and a span's loads sit where they run once per curve and span, not per sample.
   int s = 0;
-  while (s < RUN) {
-    uint g = first_sample + uint(s * LANES);
-    if (g >= job.count) return;
-    if (BATCH != 0) {
-      while (g >= next_start) {
-        curve = load_curve(++curve_index);
-        next_start = next_curve_start(curve_index);
-        hint = uint(DEGREE > 0 ? DEGREE : curve.degree);
-        cached_span = 0xffffffffu;
-      }
-    }
+  for (;;) {  // one curve per pass
     // Fixed by specialization where the pipeline has one degree and dimension: constant loops.
     const int n = DEGREE > 0 ? DEGREE : curve.degree;
     const int d = DIMENSION > 0 ? DIMENSION : curve.dimension;
@@ -208,93 +198,106 @@ void main() {
     const uint last_span = first_span + curve.intervals - 1u;
     // A batch's table is relative to the target's start, job.output_base.
     const uint batch_base = BATCH != 0 ? job.output_base : 0u;
-    bool outside;
-    REAL x = sample_position(curve, g, outside);
+    while (s < RUN) {  // one span per pass
+      uint g = first_sample + uint(s * LANES);
+      if (g >= job.count) return;
+      if (BATCH != 0 && g >= next_start) break;  // the next curve
+      bool outside;
+      REAL x = sample_position(curve, g, outside);
 
-    // The span: the previous sample's, or the next one, read from the cached knots (lambda[n-1]
-    // is l_j; the next span's end l_{j+2} is cached from degree 2 on); else a search from where
-    // t would lie if the knots were uniform.
-    uint j;
-    if (cached_span == hint && x >= lambda[n - 1] && (x < lambda[n] || hint == last_span)) {
-      j = hint;
-    } else if (n >= 2 && cached_span == hint && hint < last_span && x >= lambda[n] && x < lambda[n + 1]) {
-      j = hint + 1u;
-    } else {
-      const REAL guess = (x - curve.domain_a) * (REAL(curve.intervals) / (curve.domain_b - curve.domain_a));
-      j = find_span(x, guess > REAL(0) ? first_span + uint(min(guess, REAL(curve.intervals - 1u))) : first_span,
-                    curve.knot_base, first_span, last_span);
-    }
-    hint = j;
-
-    // A new span: its knots lambda[k] = l_{j-n+1+k}, k = 0..2n-1, its coefficients, and
-    // span_reciprocals(): inverse[p(p-1)/2 + r] = 1 / (l_{j+r+1} - l_{j+r+1-p}).
-    if (j != cached_span) {
-      for (int k = 0; k < 2 * n; ++k) lambda[k] = knots[curve.knot_base + j - first_span + 1u + uint(k)];
-      const uint c_base = curve.coefficient_base + (j - first_span) * uint(d);
-      for (int k = 0; k < (n + 1) * d; ++k) c[k] = coefficients[c_base + uint(k)];
-      int i = 0;
-      for (int p = 1; p <= n; ++p) {
-        for (int r = 0; r < p; ++r) inverse[i++] = REAL(1) / (lambda[n + r] - lambda[n + r - p]);
+      // The span: the previous sample's, or the next one, read from the cached knots (lambda[n-1]
+      // is l_j; the next span's end l_{j+2} is cached from degree 2 on); else a search from where
+      // t would lie if the knots were uniform.
+      uint j;
+      if (cached_span == hint && x >= lambda[n - 1] && (x < lambda[n] || hint == last_span)) {
+        j = hint;
+      } else if (n >= 2 && cached_span == hint && hint < last_span && x >= lambda[n] && x < lambda[n + 1]) {
+        j = hint + 1u;
+      } else {
+        const REAL guess = (x - curve.domain_a) * (REAL(curve.intervals) / (curve.domain_b - curve.domain_a));
+        j = find_span(x, guess > REAL(0) ? first_span + uint(min(guess, REAL(curve.intervals - 1u))) : first_span,
+                      curve.knot_base, first_span, last_span);
       }
-      cached_span = j;
-    }
+      hint = j;
 
-    for (;;) {
-      // basis_functions(): the triangle, value levels then derivative levels. With TANGENTS the
-      // last level is run both ways: N the values, T the first derivatives.
-      precise REAL N[MAX_DEGREE + 1];
-      precise REAL T[MAX_DEGREE + 1];
-      N[0] = REAL(1);
-      const int value_levels = n - DERIVATIVE;
-      int level = 0;
-      for (int p = 1; p <= n; level += p, ++p) {
-        if (TANGENTS != 0 && p == n) {
+      // A new span: its knots lambda[k] = l_{j-n+1+k}, k = 0..2n-1, its coefficients, and
+      // span_reciprocals(): inverse[p(p-1)/2 + r] = 1 / (l_{j+r+1} - l_{j+r+1-p}).
+      if (j != cached_span) {
+        for (int k = 0; k < 2 * n; ++k) lambda[k] = knots[curve.knot_base + j - first_span + 1u + uint(k)];
+        const uint c_base = curve.coefficient_base + (j - first_span) * uint(d);
+        for (int k = 0; k < (n + 1) * d; ++k) c[k] = coefficients[c_base + uint(k)];
+        int i = 0;
+        for (int p = 1; p <= n; ++p) {
+          for (int r = 0; r < p; ++r) inverse[i++] = REAL(1) / (lambda[n + r] - lambda[n + r - p]);
+        }
+        cached_span = j;
+      }
+
+      for (;;) {
+        // basis_functions(): the triangle, value levels then derivative levels. With TANGENTS the
+        // last level is run both ways: N the values, T the first derivatives.
+        precise REAL N[MAX_DEGREE + 1];
+        precise REAL T[MAX_DEGREE + 1];
+        N[0] = REAL(1);
+        const int value_levels = n - DERIVATIVE;
+        int level = 0;
+        for (int p = 1; p <= n; level += p, ++p) {
+          if (TANGENTS != 0 && p == n) {
+            precise REAL saved = REAL(0);
+            for (int r = 0; r < p; ++r) {
+              precise REAL temp = REAL(p) * N[r] * inverse[level + r];
+              T[r] = saved - temp;
+              saved = temp;
+            }
+            T[p] = saved;
+          }
           precise REAL saved = REAL(0);
-          for (int r = 0; r < p; ++r) {
-            precise REAL temp = REAL(p) * N[r] * inverse[level + r];
-            T[r] = saved - temp;
-            saved = temp;
+          if (p <= value_levels) {
+            for (int r = 0; r < p; ++r) {
+              precise REAL temp = N[r] * inverse[level + r];
+              N[r] = saved + (lambda[n + r] - x) * temp;
+              saved = (x - lambda[n + r - p]) * temp;
+            }
+          } else {
+            for (int r = 0; r < p; ++r) {
+              precise REAL temp = REAL(p) * N[r] * inverse[level + r];
+              N[r] = saved - temp;
+              saved = temp;
+            }
           }
-          T[p] = saved;
+          N[p] = saved;
         }
-        precise REAL saved = REAL(0);
-        if (p <= value_levels) {
-          for (int r = 0; r < p; ++r) {
-            precise REAL temp = N[r] * inverse[level + r];
-            N[r] = saved + (lambda[n + r] - x) * temp;
-            saved = (x - lambda[n + r - p]) * temp;
-          }
-        } else {
-          for (int r = 0; r < p; ++r) {
-            precise REAL temp = REAL(p) * N[r] * inverse[level + r];
-            N[r] = saved - temp;
-            saved = temp;
-          }
-        }
-        N[p] = saved;
-      }
 
-      // NaN outside (Extrapolation::nan), else zero above the degree, else the sum.
-      const uint local = g - curve.sample_start;
-      const uint out_base = batch_base + curve.output_base + local * curve.stride;
-      const uint tangent_out = batch_base + curve.tangent_base + local * curve.stride;
-      for (int k = 0; k < d; ++k) {
-        precise REAL sum = REAL(0);
-        for (int r = 0; r <= n; ++r) sum += c[r * d + k] * N[r];
-        values[out_base + uint(k)] = outside ? not_a_number() : (DERIVATIVE > n ? REAL(0) : sum);
-        if (TANGENTS != 0) {
-          precise REAL tangent = REAL(0);
-          for (int r = 0; r <= n; ++r) tangent += c[r * d + k] * T[r];
-          values[tangent_out + uint(k)] = outside ? not_a_number() : tangent;
+        // NaN outside (Extrapolation::nan), else zero above the degree, else the sum.
+        const uint local = g - curve.sample_start;
+        const uint out_base = batch_base + curve.output_base + local * curve.stride;
+        const uint tangent_out = batch_base + curve.tangent_base + local * curve.stride;
+        for (int k = 0; k < d; ++k) {
+          precise REAL sum = REAL(0);
+          for (int r = 0; r <= n; ++r) sum += c[r * d + k] * N[r];
+          values[out_base + uint(k)] = outside ? not_a_number() : (DERIVATIVE > n ? REAL(0) : sum);
+          if (TANGENTS != 0) {
+            precise REAL tangent = REAL(0);
+            for (int r = 0; r <= n; ++r) tangent += c[r * d + k] * T[r];
+            values[tangent_out + uint(k)] = outside ? not_a_number() : tangent;
+          }
         }
-      }
 
-      // The next sample, while it lies in this span (or gets NaN) on the same curve.
-      ++s;
-      g = first_sample + uint(s * LANES);
-      if (s >= RUN || g >= job.count || (BATCH != 0 && g >= next_start)) break;
-      x = sample_position(curve, g, outside);
-      if (!outside && !(x >= lambda[n - 1] && (x < lambda[n] || j == last_span))) break;
+        // The next sample, while it lies in this span (or gets NaN) on the same curve.
+        ++s;
+        g = first_sample + uint(s * LANES);
+        if (s >= RUN || g >= job.count || (BATCH != 0 && g >= next_start)) break;
+        x = sample_position(curve, g, outside);
+        if (!outside && !(x >= lambda[n - 1] && (x < lambda[n] || j == last_span))) break;
+      }
     }
+    if (BATCH == 0 || s >= RUN) return;
+    const uint g = first_sample + uint(s * LANES);
+    while (g >= next_start) {
+      curve = load_curve(++curve_index);
+      next_start = next_curve_start(curve_index);
+    }
+    hint = uint(DEGREE > 0 ? DEGREE : curve.degree);
+    cached_span = 0xffffffffu;
   }
 }

@@ -157,6 +157,11 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
     job.coefficient_base = static_cast<std::uint32_t>(curve.coefficient_base);
     job.periodic = curve.periodic ? 1u : 0u;
     job.extrapolation = how == Extrapolation::error ? 0u : static_cast<std::uint32_t>(how);
+    // One mode for all becomes the pipeline's (lavapipe would run every mode's code otherwise).
+    const auto shared = static_cast<std::int32_t>(job.extrapolation);
+    if (i == 0) plan.extrapolation_ = shared;
+    if (plan.extrapolation_ != shared) plan.extrapolation_ = -1;
+    plan.intervals_ += curve.intervals;
     job.stride = static_cast<std::uint32_t>(stride);
     job.sample_start = static_cast<std::uint32_t>(samples);
     job.total_lo = static_cast<std::uint32_t>(request.count);
@@ -237,9 +242,10 @@ void Batch::record(VkCommandBuffer command, BatchPlan& plan, VkBuffer buffer, Vk
       static_cast<std::int32_t>(max_dimension_),
       1,
       plan.tangents_ ? 1 : 0,
-      detail::interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size),
+      detail::interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size, plan.samples_,
+                                plan.intervals_),
       0,
-      -1};  // each curve's own extrapolation
+      plan.extrapolation_};
   detail::record_barrier(context_->table(), command, barriers.before, true);
   kernel_->record_dispatch(command, specialization, found->second, job);
   detail::record_barrier(context_->table(), command, barriers.after, false);

@@ -218,7 +218,7 @@ detail::Specialization Evaluator::specialization(const Job& job, bool tangents) 
   const auto dimension = static_cast<std::int32_t>(dimension_);
   return {degree, dimension, job.order, static_cast<std::int32_t>(options_.workgroup_size),
           static_cast<std::int32_t>(options_.samples_per_invocation), degree, dimension, 0, tangents ? 1 : 0,
-          detail::interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size),
+          detail::interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size, job.total, intervals_),
           job.explicit_positions ? 1 : 0,
           // Uniform grids, the dense jobs, get a pipeline per mode; explicit t reads the mode
           // (a pipeline per mode there would multiply the pipelines for little).

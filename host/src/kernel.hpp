@@ -29,10 +29,15 @@ struct Specialization {
   auto operator<=>(const Specialization&) const = default;
 };
 
-// The shader's LANES: invocations that interleave their runs, the device's subgroup size where
-// it divides the workgroup (see shaders/evaluate.comp), else 1.
-inline std::int32_t interleaved_lanes(std::uint32_t subgroup_size, std::uint32_t workgroup_size) {
-  return subgroup_size > 1 && workgroup_size % subgroup_size == 0 ? static_cast<std::int32_t>(subgroup_size) : 1;
+// The shader's LANES: invocations that interleave their runs (see shaders/evaluate.comp), the
+// device's subgroup size where it divides the workgroup and the job has at least that many
+// samples per knot interval; else 1. Sparser, a lane's every sample would lie in another span,
+// where running its own consecutive samples it mostly steps to the next one.
+inline std::int32_t interleaved_lanes(std::uint32_t subgroup_size, std::uint32_t workgroup_size, std::size_t samples,
+                                      std::size_t intervals) {
+  const bool dense = samples >= static_cast<std::size_t>(subgroup_size) * intervals;
+  return dense && subgroup_size > 1 && workgroup_size % subgroup_size == 0 ? static_cast<std::int32_t>(subgroup_size)
+                                                                           : 1;
 }
 
 // The push constants (shaders/common.glsl, `Job`), as doubles; converted to the shader's

@@ -63,6 +63,8 @@ class BatchPlan {
   std::size_t samples_ = 0;
   int order_ = 0;
   bool tangents_ = false;
+  std::int32_t extrapolation_ = -1;  // every curve's mode where they share one, else -1
+  std::size_t intervals_ = 0;        // of all curves
   std::map<std::tuple<VkBuffer, VkDeviceSize, VkDeviceSize>, VkDescriptorSet> sets_;
 };
 
