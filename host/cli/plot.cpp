@@ -151,8 +151,8 @@ Figure make_figure(const Spline& spline, const PointTable& table, std::size_t co
   std::vector<double> t(count);
   for (std::size_t i = 0; i < count; ++i) {
     t[i] = count == 1 ? figure.t_begin
-                      : figure.t_begin +
-                            static_cast<double>(i) * (figure.t_end - figure.t_begin) / static_cast<double>(count - 1);
+                      : figure.t_begin + static_cast<double>(i) * (figure.t_end - figure.t_begin) /
+                                             static_cast<double>(count - 1);
   }
   if (count > 1) t.back() = figure.t_end;
   std::vector<double> values(count * d);
@@ -218,7 +218,7 @@ std::string render_svg(const Figure& f) {
 
 std::vector<std::array<float, 2>> overlay_triangles(const Figure& f) {
   std::vector<std::array<float, 2>> out;
-  add_rectangle(out, f.left - 1, f.top, f.left + 1, f.bottom + 1);      // y axis
+  add_rectangle(out, f.left - 1, f.top, f.left + 1, f.bottom + 1);     // y axis
   add_rectangle(out, f.left - 1, f.bottom - 1, f.right, f.bottom + 1);  // x axis
   for (double x : f.x_ticks) {
     const double p = f.px(x);

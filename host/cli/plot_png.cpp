@@ -3,8 +3,9 @@
 // the evaluator by adoption; the compute shader fills the curve's vertex buffer inside the
 // renderer's command buffer, which then draws it as a line strip over the axes and under the
 // point markers.
-#include <png.h>
 #include <volk.h>  // first: the CLI's volk, VK_NO_PROTOTYPES
+
+#include <png.h>
 
 #include <algorithm>
 #include <functional>
@@ -154,8 +155,8 @@ VkBuffer host_buffer(const Device& device, Cleanup& cleanup, VkDeviceSize size, 
   cleanup.push([d = device.device, buffer] { vkDestroyBuffer(d, buffer, nullptr); });
   VkMemoryRequirements requirements;
   vkGetBufferMemoryRequirements(device.device, buffer, &requirements);
-  const VkDeviceMemory memory = bind_memory(device, cleanup, requirements,
-                                            VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+  const VkDeviceMemory memory = bind_memory(
+      device, cleanup, requirements, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
   check(vkBindBufferMemory(device.device, buffer, memory, 0), "vkBindBufferMemory");
   check(vkMapMemory(device.device, memory, 0, VK_WHOLE_SIZE, 0, mapped), "vkMapMemory");
   return buffer;
@@ -180,8 +181,8 @@ struct PipelineParts {
 };
 
 // One pipeline of the plot's shaders: vertices of `stride` bytes read as `format`.
-VkPipeline pipeline(const Device& device, Cleanup& cleanup, const PipelineParts& parts, VkPrimitiveTopology topology,
-                    std::uint32_t stride, VkFormat format) {
+VkPipeline pipeline(const Device& device, Cleanup& cleanup, const PipelineParts& parts,
+                    VkPrimitiveTopology topology, std::uint32_t stride, VkFormat format) {
   VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
                                                {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
   stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -199,8 +200,7 @@ VkPipeline pipeline(const Device& device, Cleanup& cleanup, const PipelineParts&
   input.pVertexAttributeDescriptions = &attribute;
   VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
   assembly.topology = topology;
-  const VkViewport viewport{0, 0, static_cast<float>(parts.extent.width), static_cast<float>(parts.extent.height),
-                            0, 1};
+  const VkViewport viewport{0, 0, static_cast<float>(parts.extent.width), static_cast<float>(parts.extent.height), 0, 1};
   const VkRect2D scissor{{0, 0}, parts.extent};
   VkPipelineViewportStateCreateInfo viewport_state{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
   viewport_state.viewportCount = 1;
@@ -214,8 +214,8 @@ VkPipeline pipeline(const Device& device, Cleanup& cleanup, const PipelineParts&
   VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
   multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
   VkPipelineColorBlendAttachmentState blend{};
-  blend.colorWriteMask =
-      VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+  blend.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
+                         VK_COLOR_COMPONENT_A_BIT;
   VkPipelineColorBlendStateCreateInfo blending{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
   blending.attachmentCount = 1;
   blending.pAttachments = &blend;
@@ -257,9 +257,9 @@ Image render_image(const Spline& spline, const Figure& figure) {
   const vulkan::RecordTarget target{VK_NULL_HANDLE, 0, vulkan::Layout::std430, false};
   const vulkan::Placement placement = evaluator.placement(target, figure.count);
   void* curve_memory = nullptr;
-  const VkBuffer curve =
-      host_buffer(device, cleanup, placement.end,
-                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, &curve_memory);
+  const VkBuffer curve = host_buffer(device, cleanup, placement.end,
+                                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                     &curve_memory);
   const auto overlay = overlay_triangles(figure);
   const auto markers = marker_triangles(figure);
   void* overlay_memory = nullptr;
@@ -271,8 +271,9 @@ Image render_image(const Spline& spline, const Figure& figure) {
   std::copy(overlay.begin(), overlay.end(), static_cast<std::array<float, 2>*>(overlay_memory));
   std::copy(markers.begin(), markers.end(), static_cast<std::array<float, 2>*>(marker_memory));
   void* pixels = nullptr;
-  const VkBuffer readback = host_buffer(device, cleanup, VkDeviceSize{extent.width} * extent.height * 4,
-                                        VK_BUFFER_USAGE_TRANSFER_DST_BIT, &pixels);
+  const VkBuffer readback =
+      host_buffer(device, cleanup, VkDeviceSize{extent.width} * extent.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                  &pixels);
 
   // The colour target and its render pass: cleared to white, left ready to be copied out.
   VkImageCreateInfo image_info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
@@ -355,9 +356,9 @@ Image render_image(const Spline& spline, const Figure& figure) {
                             extent,
                             device.wide_lines ? 2.0f : 1.0f};
   const bool function_of_t = figure.function_of_t;
-  const VkPipeline line =
-      pipeline(device, cleanup, parts, VK_PRIMITIVE_TOPOLOGY_LINE_STRIP, static_cast<std::uint32_t>(placement.stride),
-               function_of_t ? VK_FORMAT_R32_SFLOAT : VK_FORMAT_R32G32_SFLOAT);
+  const VkPipeline line = pipeline(device, cleanup, parts, VK_PRIMITIVE_TOPOLOGY_LINE_STRIP,
+                                   static_cast<std::uint32_t>(placement.stride),
+                                   function_of_t ? VK_FORMAT_R32_SFLOAT : VK_FORMAT_R32G32_SFLOAT);
   const VkPipeline triangles =
       pipeline(device, cleanup, parts, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, 8, VK_FORMAT_R32G32_SFLOAT);
 
@@ -403,13 +404,12 @@ Image render_image(const Spline& spline, const Figure& figure) {
   // Data to pixels: px = left + (x - x_min) kx, py = top + (y_max - y) ky; then to NDC.
   const double kx = (figure.right - figure.left) / (figure.x_max - figure.x_min);
   const double ky = (figure.bottom - figure.top) / (figure.y_max - figure.y_min);
-  const Draw curve_blue{
-      {static_cast<float>(2 * kx / w), static_cast<float>(2 * (figure.left - figure.x_min * kx) / w - 1),
-       static_cast<float>(-2 * ky / h), static_cast<float>(2 * (figure.top + figure.y_max * ky) / h - 1)},
-      {0.12f, 0.37f, 0.75f, 1},
-      static_cast<float>(figure.t_begin),
-      static_cast<float>((figure.t_end - figure.t_begin) / static_cast<double>(figure.count - 1)),
-      function_of_t ? source_grid : source_values};
+  const Draw curve_blue{{static_cast<float>(2 * kx / w), static_cast<float>(2 * (figure.left - figure.x_min * kx) / w - 1),
+                         static_cast<float>(-2 * ky / h), static_cast<float>(2 * (figure.top + figure.y_max * ky) / h - 1)},
+                        {0.12f, 0.37f, 0.75f, 1},
+                        static_cast<float>(figure.t_begin),
+                        static_cast<float>((figure.t_end - figure.t_begin) / static_cast<double>(figure.count - 1)),
+                        function_of_t ? source_grid : source_values};
   draw(line, curve, static_cast<std::uint32_t>(figure.count), curve_blue);
   Draw markers_red = pixels_black;
   markers_red.color[0] = 0.82f;
@@ -417,8 +417,7 @@ Image render_image(const Spline& spline, const Figure& figure) {
   markers_red.color[2] = 0.13f;
   draw(triangles, marker_buffer, static_cast<std::uint32_t>(markers.size()), markers_red);
   vkCmdEndRenderPass(command);
-  const VkBufferImageCopy region{
-      0, 0, 0, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1}, {0, 0, 0}, {extent.width, extent.height, 1}};
+  const VkBufferImageCopy region{0, 0, 0, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1}, {0, 0, 0}, {extent.width, extent.height, 1}};
   vkCmdCopyImageToBuffer(command, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback, 1, &region);
   VkMemoryBarrier to_host{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   to_host.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
