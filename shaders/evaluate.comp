@@ -180,8 +180,8 @@ void main() {
   uint curve_index = BATCH != 0 ? curve_of(first_sample) : 0u;
   Curve curve = load_curve(curve_index);
   uint next_start = next_curve_start(curve_index);
-  uint hint = uint(DEGREE > 0 ? DEGREE : curve.degree);
-  uint cached_span = 0xffffffffu;  // the span whose knots, coefficients and reciprocals are cached
+  const uint none = 0xffffffffu;
+  uint cached_span = none;  // the span whose knots, coefficients and reciprocals are cached
   REAL inverse[RECIPROCALS > 0 ? RECIPROCALS : 1];
   REAL lambda[2 * MAX_DEGREE];
   REAL c[(MAX_DEGREE + 1) * MAX_DIMENSION];
@@ -209,16 +209,15 @@ void main() {
       // is l_j; the next span's end l_{j+2} is cached from degree 2 on); else a search from where
       // t would lie if the knots were uniform.
       uint j;
-      if (cached_span == hint && x >= lambda[n - 1] && (x < lambda[n] || hint == last_span)) {
-        j = hint;
-      } else if (n >= 2 && cached_span == hint && hint < last_span && x >= lambda[n] && x < lambda[n + 1]) {
-        j = hint + 1u;
+      if (cached_span != none && x >= lambda[n - 1] && (x < lambda[n] || cached_span == last_span)) {
+        j = cached_span;
+      } else if (n >= 2 && cached_span != none && cached_span < last_span && x >= lambda[n] && x < lambda[n + 1]) {
+        j = cached_span + 1u;
       } else {
         const REAL guess = (x - curve.domain_a) * (REAL(curve.intervals) / (curve.domain_b - curve.domain_a));
         j = find_span(x, guess > REAL(0) ? first_span + uint(min(guess, REAL(curve.intervals - 1u))) : first_span,
                       curve.knot_base, first_span, last_span);
       }
-      hint = j;
 
       // A new span: its knots lambda[k] = l_{j-n+1+k}, k = 0..2n-1, its coefficients, and
       // span_reciprocals(): inverse[p(p-1)/2 + r] = 1 / (l_{j+r+1} - l_{j+r+1-p}).
@@ -297,7 +296,6 @@ void main() {
       curve = load_curve(++curve_index);
       next_start = next_curve_start(curve_index);
     }
-    hint = uint(DEGREE > 0 ? DEGREE : curve.degree);
-    cached_span = 0xffffffffu;
+    cached_span = none;
   }
 }

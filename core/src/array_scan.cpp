@@ -4,13 +4,7 @@
 #include <cstdint>
 #include <limits>
 
-// Compiled for the widest vectors the processor has, chosen at load time: comparisons and
-// maxima are exact, so every width gives the same answer.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define BSPLINE_VECTOR_CLONES [[gnu::target_clones("avx512f", "avx2", "default")]]
-#else
-#define BSPLINE_VECTOR_CLONES
-#endif
+#include "vector_clones.hpp"
 
 namespace bspline {
 

@@ -1,7 +1,6 @@
 #include "bspline/banded.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cassert>
 #include <cmath>
 #include <limits>

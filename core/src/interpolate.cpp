@@ -17,10 +17,13 @@
 namespace bspline {
 namespace {
 
+// The scale the point rows are measured against: max |p|, but no less than the smallest normal
+// double (subnormal points carry fewer digits than the promise). p's scan must be all finite.
+double points_scale(const MagnitudeScan& p) { return std::max(p.largest, std::numeric_limits<double>::min()); }
+
 // What validation found out on the way.
 struct Validated {
-  double point_scale;  // max |p|, no less than the smallest normal double (subnormal points
-                       // carry fewer digits than the promise): the scale of the point rows
+  double point_scale;  // points_scale() of the points
   bool normal_gaps;    // every t_i - t_{i-1} is at least the smallest normal double
 };
 
@@ -106,7 +109,7 @@ Validated validate(const Points& points, int degree, const Boundary& boundary) {
       }
     }
   }
-  return {std::max(p_scan.largest, std::numeric_limits<double>::min()), normal_gaps};
+  return {points_scale(p_scan), normal_gaps};
 }
 
 // The problem after validation: the points, the degree, and the end conditions split by end.
@@ -476,7 +479,7 @@ Spline interpolate_normalized(const Points& points, int degree, const Boundary& 
   // could not be formed, which is why this path exists).
   std::vector<double> at_points(points.values.size());
   spline.evaluate(points.t, at_points);
-  const double largest_p = std::max(scan_magnitudes(points.values).largest, std::numeric_limits<double>::min());
+  const double largest_p = points_scale(scan_magnitudes(points.values));
   double worst = 0.0;
   for (std::size_t i = 0; i < at_points.size(); ++i) {
     worst = std::max(worst, std::abs(at_points[i] - points.values[i]));  // NaN stays out: checked below

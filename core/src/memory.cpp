@@ -14,7 +14,8 @@ namespace {
 constexpr std::size_t mapping_threshold = std::size_t{1} << 20;  // bytes
 constexpr std::size_t huge_page = std::size_t{2} << 20;
 
-std::size_t mapped_size(std::size_t bytes) { return (bytes + huge_page - 1) / huge_page * huge_page; }
+// x rounded up to a whole number of huge pages.
+std::uintptr_t round_up(std::uintptr_t x) { return (x + huge_page - 1) / huge_page * huge_page; }
 }  // namespace
 
 void* allocate_zeroed(std::size_t bytes) {
@@ -22,11 +23,11 @@ void* allocate_zeroed(std::size_t bytes) {
   if (bytes >= mapping_threshold) {
     // Huge pages need a 2 MiB aligned address, which mmap does not promise: map one huge page
     // more and give back the unaligned ends.
-    const std::size_t rounded = mapped_size(bytes);
+    const std::size_t rounded = round_up(bytes);
     void* mapped = ::mmap(nullptr, rounded + huge_page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (mapped == MAP_FAILED) throw std::bad_alloc();
     const auto start = reinterpret_cast<std::uintptr_t>(mapped);
-    const std::uintptr_t aligned = (start + huge_page - 1) / huge_page * huge_page;
+    const std::uintptr_t aligned = round_up(start);
     if (aligned > start) ::munmap(mapped, aligned - start);
     if (const std::size_t tail = huge_page - (aligned - start); tail > 0) {
       ::munmap(reinterpret_cast<void*>(aligned + rounded), tail);
@@ -45,7 +46,7 @@ void deallocate(void* p, std::size_t bytes) noexcept {
   if (p == nullptr) return;
 #if defined(__linux__)
   if (bytes >= mapping_threshold) {
-    ::munmap(p, mapped_size(bytes));
+    ::munmap(p, round_up(bytes));
     return;
   }
 #endif
@@ -55,7 +56,7 @@ void deallocate(void* p, std::size_t bytes) noexcept {
 void advise_huge_pages(void* p, std::size_t bytes) noexcept {
 #if defined(__linux__)
   const auto start = reinterpret_cast<std::uintptr_t>(p);
-  const std::uintptr_t first = (start + huge_page - 1) / huge_page * huge_page;
+  const std::uintptr_t first = round_up(start);
   const std::uintptr_t last = (start + bytes) / huge_page * huge_page;
   if (p != nullptr && last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
 #else

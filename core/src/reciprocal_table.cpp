@@ -1,10 +1,10 @@
 #include "reciprocal_table.hpp"
 
+#include "vector_clones.hpp"
+
 namespace bspline {
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-[[gnu::target_clones("avx512f", "avx2", "default")]]
-#endif
+BSPLINE_VECTOR_CLONES
 void reciprocal_differences(const double* lambda, std::size_t count, std::size_t p, double* out) {
   for (std::size_t q = 0; q < count; ++q) out[q] = 1.0 / (lambda[q + p] - lambda[q]);
 }
