@@ -19,6 +19,11 @@ target_include_directories(bspline_core PUBLIC
 target_compile_features(bspline_core PUBLIC cxx_std_20)
 find_package(Threads REQUIRED)  # interpolate_all() solves a batch on several threads
 target_link_libraries(bspline_core PUBLIC Threads::Threads PRIVATE $<BUILD_INTERFACE:bspline::warnings>)
+# GCC contracts a * b + c into one FMA in C++ by default, where the processor has one (the AVX2
+# and AVX-512 clones do): that rounds differently, so a result would depend on the processor.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(bspline_core PRIVATE -ffp-contract=off)
+endif()
 
 install(TARGETS bspline_core EXPORT bspline-targets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

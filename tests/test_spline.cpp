@@ -37,25 +37,29 @@ TEST(Spline, EvaluationEqualsTheDefinitionsSum) {
   }
 }
 
+// Sorted samples are evaluated a knot interval's run at a time, several side by side; shuffled
+// ones one by one: every value must be the same, bit for bit.
 TEST(Spline, SortedUnsortedAndSingleAgree) {
   const std::vector<double> t = oracle::irregular_t(500, 14);
   const std::vector<double> p = oracle::random_values(500 * 3, 15);
-  const Spline s = interpolate({t, p, 3}, 5, Boundary::natural());
   std::vector<double> x(4000);
   for (std::size_t i = 0; i < x.size(); ++i)
     x[i] = t.front() - 2 + (t.back() - t.front() + 4) * static_cast<double>(i) / 3999.0;
   std::vector<double> shuffled = x;
   std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937_64(3));
-  for (int order : {0, 1, 2, 5, 6}) {
-    std::vector<double> sorted_out(x.size() * 3), shuffled_out(x.size() * 3);
-    s.evaluate(x, sorted_out, order);
-    s.evaluate(shuffled, shuffled_out, order);
-    for (std::size_t i = 0; i < shuffled.size(); i += 37) {
-      const std::vector<double> single = s.evaluate(shuffled[i], order);
-      for (std::size_t k = 0; k < 3; ++k) {
-        EXPECT_EQ(shuffled_out[i * 3 + k], single[k]);
-        const std::size_t where = static_cast<std::size_t>(std::find(x.begin(), x.end(), shuffled[i]) - x.begin());
-        EXPECT_EQ(sorted_out[where * 3 + k], single[k]);
+  for (int degree : {1, 3, 5, 7}) {
+    const Spline s = interpolate({t, p, 3}, degree, Boundary::natural());
+    for (int order = 0; order <= degree + 1; ++order) {
+      std::vector<double> sorted_out(x.size() * 3), shuffled_out(x.size() * 3);
+      s.evaluate(x, sorted_out, order);
+      s.evaluate(shuffled, shuffled_out, order);
+      for (std::size_t i = 0; i < shuffled.size(); i += 7) {
+        const std::vector<double> single = s.evaluate(shuffled[i], order);
+        const auto where = static_cast<std::size_t>(std::find(x.begin(), x.end(), shuffled[i]) - x.begin());
+        for (std::size_t k = 0; k < 3; ++k) {
+          ASSERT_EQ(shuffled_out[i * 3 + k], single[k]) << "degree " << degree << " order " << order;
+          ASSERT_EQ(sorted_out[where * 3 + k], single[k]) << "degree " << degree << " order " << order;
+        }
       }
     }
   }

@@ -6,6 +6,7 @@
 #include <cassert>
 #include <cstddef>
 #include <span>
+#include <type_traits>
 #include <utility>
 
 namespace bspline {
@@ -83,34 +84,38 @@ inline void update_span_reciprocals(std::span<const double> knots, int runtime_d
 // Preconditions (asserted): 0 <= degree <= max_degree, order >= 0, span >= degree,
 // span + degree + 1 < knots.size(), out.size() >= degree + 1, distinct knots where divided by.
 // FixedDegree > 0 (equal to degree) lets the compiler unroll the loops; the arithmetic is the same.
-template <int FixedDegree = 0, typename Levels>
+// Value is double, or a vector of doubles (GCC's vector_size) holding several samples of the
+// one span: every lane then gets exactly the value that double would give it.
+template <int FixedDegree = 0, typename Levels, typename Value>
 inline void basis_functions_with(std::span<const double> knots, int runtime_degree, std::size_t span,
-                                 const Levels& level_of, double t, int order, std::span<double> out) {
+                                 const Levels& level_of, Value t, int order,
+                                 std::span<std::type_identity_t<Value>> out) {
   const int degree = FixedDegree > 0 ? FixedDegree : runtime_degree;
   assert(degree == runtime_degree && degree >= 0 && degree <= max_degree && order >= 0);
   assert(span >= static_cast<std::size_t>(degree) && span + degree + 1 < knots.size());
   assert(out.size() > static_cast<std::size_t>(degree));
   const double* lambda = knots.data() + span;  // lambda[k] = l_{j+k}, k in [-n, n+1]
-  double* N = out.data();
+  Value* N = out.data();
+  const Value zero{};  // 0 in every lane
   if (order > degree) {
-    for (int r = 0; r <= degree; ++r) N[r] = 0.0;
+    for (int r = 0; r <= degree; ++r) N[r] = zero;
     return;
   }
-  N[0] = 1.0;
+  N[0] = zero + 1.0;
   const int value_levels = degree - order;
   for (int p = 1; p <= degree; ++p) {
     const double* level = level_of(p);
     // N[r] holds N_{j-p+1+r}^{p-1}, whose support is [lambda[r+1-p], lambda[r+1]).
-    double saved = 0.0;
+    Value saved = zero;
     if (p <= value_levels) {
       for (int r = 0; r < p; ++r) {
-        const double temp = N[r] * level[r];
+        const Value temp = N[r] * level[r];
         N[r] = saved + (lambda[r + 1] - t) * temp;
         saved = (t - lambda[r + 1 - p]) * temp;
       }
     } else {
       for (int r = 0; r < p; ++r) {
-        const double temp = p * N[r] * level[r];
+        const Value temp = static_cast<double>(p) * N[r] * level[r];
         N[r] = saved - temp;
         saved = temp;
       }
