@@ -22,10 +22,33 @@ best_of_3() {  # wall seconds of the fastest of three runs of "$@"
 }
 
 echo "== machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(uname -r)"
-echo "== bspline core (bench_core)"
-"$build/bench/bench_core" 1000000
-echo "== SciPy"
-py "$here/scipy_bench.py" 1000000
+# The host throttles shared VMs for seconds at a time: the two sides alternate for ROUNDS rounds
+# (default 3), and each figure is the side's best, so neither is timed only in a slow phase.
+rounds=${ROUNDS:-3}
+for round in $(seq "$rounds"); do
+  echo "== round $round of $rounds: bspline core (bench_core)"
+  "$build/bench/bench_core" 1000000 | tee -a "$work/ours.txt"
+  echo "== round $round of $rounds: SciPy"
+  py "$here/scipy_bench.py" 1000000 | tee -a "$work/theirs.txt"
+done
+echo "== best of $rounds rounds each, and the ratios"
+awk '
+  FNR == 1 { side++ }
+  function keep(name, value) { if (!((side, name) in best) || value < best[side, name]) best[side, name] = value }
+  side == 1 && /^fit /         { keep("fit", $2) }
+  side == 1 && /^sorted eval/  { keep("sorted", $3) }
+  /^random eval/               { count = $7; gsub(/[^0-9]/, "", count); keep("random", $3 / count) }
+  side == 2 && /^make_interp/  { keep("fit", $2) }
+  side == 2 && /^CubicSpline/  { keep("cubic", $2) }
+  side == 2 && /^sorted eval/  { keep("sorted", $3) }
+  END {
+    printf "fit          %.4f s   make_interp_spline %.4f s (%.1fx)   CubicSpline %.4f s (%.1fx)\n",
+      best[1, "fit"], best[2, "fit"], best[2, "fit"] / best[1, "fit"], best[2, "cubic"], best[2, "cubic"] / best[1, "fit"]
+    printf "sorted eval  %.4f s   BSpline %.4f s (%.1fx)   (1e7 samples)\n",
+      best[1, "sorted"], best[2, "sorted"], best[2, "sorted"] / best[1, "sorted"]
+    printf "random eval  %.3g s a sample   BSpline %.3g s a sample (%.0fx)\n",
+      best[1, "random"], best[2, "random"], best[2, "random"] / best[1, "random"]
+  }' "$work/ours.txt" "$work/theirs.txt"
 
 echo "== Vulkan (bench_vulkan, on the device --device auto picks; VK_DRIVER_FILES selects lavapipe)"
 "$build/bench/bench_vulkan" 100000000 ${BILLION:+--billion}
