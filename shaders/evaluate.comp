@@ -189,6 +189,10 @@ void main() {
   // inner loop evaluates the run's samples that lie in the span and reads no memory. On
   // SIMD-on-CPU devices (lavapipe) every branch of the code runs for all lanes, taken or not, so
   // a curve's and a span's loads sit where they run once per curve and span, not per sample.
+  // Every loop over degrees and components runs to the MAX_ bounds (specialization constants)
+  // and skips what the curve does not need: unrolled, each array index is then a constant and
+  // the arrays live in registers. lavapipe's compiler does not unroll a loop whose count is an
+  // outer loop's variable, and its arrays then sit in memory, every access a gather.
   int s = 0;
   for (;;) {  // one curve per pass
     // Fixed by specialization where the pipeline has one degree and dimension: constant loops.
@@ -222,12 +226,17 @@ void main() {
       // A new span: its knots lambda[k] = l_{j-n+1+k}, k = 0..2n-1, its coefficients, and
       // span_reciprocals(): inverse[p(p-1)/2 + r] = 1 / (l_{j+r+1} - l_{j+r+1-p}).
       if (j != cached_span) {
-        for (int k = 0; k < 2 * n; ++k) lambda[k] = knots[curve.knot_base + j - first_span + 1u + uint(k)];
+        for (int k = 0; k < 2 * MAX_DEGREE; ++k) {
+          if (k < 2 * n) lambda[k] = knots[curve.knot_base + j - first_span + 1u + uint(k)];
+        }
         const uint c_base = curve.coefficient_base + (j - first_span) * uint(d);
-        for (int k = 0; k < (n + 1) * d; ++k) c[k] = coefficients[c_base + uint(k)];
-        int i = 0;
-        for (int p = 1; p <= n; ++p) {
-          for (int r = 0; r < p; ++r) inverse[i++] = REAL(1) / (lambda[n + r] - lambda[n + r - p]);
+        for (int k = 0; k < (MAX_DEGREE + 1) * MAX_DIMENSION; ++k) {
+          if (k < (n + 1) * d) c[k] = coefficients[c_base + uint(k)];
+        }
+        for (int p = 1; p <= MAX_DEGREE; ++p) {
+          for (int r = 0; r < MAX_DEGREE; ++r) {
+            if (p <= n && r < p) inverse[p * (p - 1) / 2 + r] = REAL(1) / (lambda[n + r] - lambda[n + r - p]);
+          }
         }
         cached_span = j;
       }
@@ -239,11 +248,13 @@ void main() {
         precise REAL T[MAX_DEGREE + 1];
         N[0] = REAL(1);
         const int value_levels = n - DERIVATIVE;
-        int level = 0;
-        for (int p = 1; p <= n; level += p, ++p) {
+        for (int p = 1; p <= MAX_DEGREE; ++p) {
+          if (p > n) continue;
+          const int level = p * (p - 1) / 2;
           if (TANGENTS != 0 && p == n) {
             precise REAL saved = REAL(0);
-            for (int r = 0; r < p; ++r) {
+            for (int r = 0; r < MAX_DEGREE; ++r) {
+              if (r >= p) continue;
               precise REAL temp = REAL(p) * N[r] * inverse[level + r];
               T[r] = saved - temp;
               saved = temp;
@@ -252,13 +263,15 @@ void main() {
           }
           precise REAL saved = REAL(0);
           if (p <= value_levels) {
-            for (int r = 0; r < p; ++r) {
+            for (int r = 0; r < MAX_DEGREE; ++r) {
+              if (r >= p) continue;
               precise REAL temp = N[r] * inverse[level + r];
               N[r] = saved + (lambda[n + r] - x) * temp;
               saved = (x - lambda[n + r - p]) * temp;
             }
           } else {
-            for (int r = 0; r < p; ++r) {
+            for (int r = 0; r < MAX_DEGREE; ++r) {
+              if (r >= p) continue;
               precise REAL temp = REAL(p) * N[r] * inverse[level + r];
               N[r] = saved - temp;
               saved = temp;
@@ -271,13 +284,18 @@ void main() {
         const uint local = g - curve.sample_start;
         const uint out_base = batch_base + curve.output_base + local * curve.stride;
         const uint tangent_out = batch_base + curve.tangent_base + local * curve.stride;
-        for (int k = 0; k < d; ++k) {
+        for (int k = 0; k < MAX_DIMENSION; ++k) {
+          if (k >= d) continue;
           precise REAL sum = REAL(0);
-          for (int r = 0; r <= n; ++r) sum += c[r * d + k] * N[r];
+          for (int r = 0; r <= MAX_DEGREE; ++r) {
+            if (r <= n) sum += c[r * d + k] * N[r];
+          }
           values[out_base + uint(k)] = outside ? not_a_number() : (DERIVATIVE > n ? REAL(0) : sum);
           if (TANGENTS != 0) {
             precise REAL tangent = REAL(0);
-            for (int r = 0; r <= n; ++r) tangent += c[r * d + k] * T[r];
+            for (int r = 0; r <= MAX_DEGREE; ++r) {
+              if (r <= n) tangent += c[r * d + k] * T[r];
+            }
             values[tangent_out + uint(k)] = outside ? not_a_number() : tangent;
           }
         }
