@@ -2,9 +2,10 @@
 // m = 1e6 natural cubic (the data of bench_core) in float32 and float64, beside the
 // write-only shader (the device's write bound) and the single-thread CPU path; the pipeline
 // creation time and the first-dispatch latency; and a 1e9-sample float32 stream with its peak
-// memory. Usage: bench_vulkan [samples = 1e8] [--device SELECTOR] [--billion]
+// memory. Usage: bench_vulkan [samples = 1e8] [--intervals m = 1e6] [--device SELECTOR] [--billion]
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -45,16 +46,18 @@ int main(int argc, char** argv) {
   std::size_t samples = 100000000;
   std::string selector = "auto";
   bool billion = false;
+  std::size_t m = 1000000;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--device") == 0 && i + 1 < argc) {
       selector = argv[++i];
+    } else if (std::strcmp(argv[i], "--intervals") == 0 && i + 1 < argc) {
+      m = std::max<std::size_t>(static_cast<std::size_t>(std::strtod(argv[++i], nullptr)), 1);
     } else if (std::strcmp(argv[i], "--billion") == 0) {
       billion = true;
     } else {
       samples = static_cast<std::size_t>(std::strtod(argv[i], nullptr));
     }
   }
-  const std::size_t m = 1000000;
   std::vector<double> t(m + 1), p(m + 1);
   for (std::size_t i = 0; i <= m; ++i) {
     const double x = static_cast<double>(i);
