@@ -85,10 +85,11 @@ inline void update_span_reciprocals(std::span<const double> knots, int runtime_d
 // span + degree + 1 < knots.size(), out.size() >= degree + 1, distinct knots where divided by.
 // FixedDegree > 0 (equal to degree) lets the compiler unroll the loops; the arithmetic is the same.
 // Value is double, or a vector of doubles (GCC's vector_size) holding several samples of the
-// one span: every lane then gets exactly the value that double would give it.
+// one span: every lane then gets exactly the value that double would give it. t comes by
+// reference: a vector passed by value changes registers between target_clones variants.
 template <int FixedDegree = 0, typename Levels, typename Value>
 inline void basis_functions_with(std::span<const double> knots, int runtime_degree, std::size_t span,
-                                 const Levels& level_of, Value t, int order,
+                                 const Levels& level_of, const Value& t, int order,
                                  std::span<std::type_identity_t<Value>> out) {
   const int degree = FixedDegree > 0 ? FixedDegree : runtime_degree;
   assert(degree == runtime_degree && degree >= 0 && degree <= max_degree && order >= 0);
