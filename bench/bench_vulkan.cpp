@@ -1,8 +1,8 @@
 // The Vulkan evaluator's figures, all on one device in one run: uniform sampling of an
 // m = 1e6 natural cubic (the data of bench_core) in float32 and float64, beside the
-// write-only shader (the device's write bound) and the single-thread CPU path; the pipeline
-// creation time and the first-dispatch latency; and a 1e9-sample float32 stream with its peak
-// memory. Usage: bench_vulkan [samples = 1e8] [--intervals m = 1e6] [--device SELECTOR] [--billion]
+// write-only shader (the device's write bound) and the single-thread CPU path (each the best of
+// three, alternated); the pipeline creation time and the first-dispatch latency; and a
+// 1e9-sample float32 stream with its peak memory. Usage: bench_vulkan [samples = 1e8] [--intervals m = 1e6] [--device SELECTOR] [--billion]
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -87,8 +87,12 @@ int main(int argc, char** argv) {
     const double pipeline = evaluator.stats().pipeline_seconds;
     const double first = evaluator.stats().first_chunk_seconds;
     stream(writer, 1000, a, b, checksum);
-    const double write_rate = stream(writer, samples, a, b, checksum);
-    const double rate = stream(evaluator, samples, a, b, checksum);
+    // The best of three alternations: the host throttles this kind of VM for seconds at a time.
+    double write_rate = 0, rate = 0;
+    for (int round = 0; round < 3; ++round) {
+      write_rate = std::max(write_rate, stream(writer, samples, a, b, checksum));
+      rate = std::max(rate, stream(evaluator, samples, a, b, checksum));
+    }
     std::printf("%s  cubic %8.1f Msamples/s   write-only %8.1f Msamples/s   ratio %5.1f%%   "
                 "(pipeline %.1f ms, first dispatch of 1000 samples %.2f ms, %zu samples a chunk)\n",
                 name, rate / 1e6, write_rate / 1e6, 100 * rate / write_rate, pipeline * 1e3, (first - pipeline) * 1e3,
@@ -99,15 +103,18 @@ int main(int argc, char** argv) {
     const std::size_t chunk = 1 << 16;
     std::vector<double> x(chunk), y(chunk);
     const double step = (b - a) / static_cast<double>(samples - 1);
-    const auto start = Clock::now();
-    for (std::size_t first = 0; first < samples; first += chunk) {
-      const std::size_t n = std::min(chunk, samples - first);
-      for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<double>(first + i) * step + a;
-      spline.evaluate(std::span<const double>(x.data(), n), std::span<double>(y.data(), n));
-      checksum += y[n / 2];
+    double rate = 0;
+    for (int round = 0; round < 3; ++round) {  // the best of three, as above
+      const auto start = Clock::now();
+      for (std::size_t first = 0; first < samples; first += chunk) {
+        const std::size_t n = std::min(chunk, samples - first);
+        for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<double>(first + i) * step + a;
+        spline.evaluate(std::span<const double>(x.data(), n), std::span<double>(y.data(), n));
+        checksum += y[n / 2];
+      }
+      rate = std::max(rate, static_cast<double>(samples) / seconds_since(start));
     }
-    std::printf("CPU     cubic %8.1f Msamples/s   (single thread, float64)\n",
-                static_cast<double>(samples) / seconds_since(start) / 1e6);
+    std::printf("CPU     cubic %8.1f Msamples/s   (single thread, float64)\n", rate / 1e6);
   }
   if (billion) {
     vulkan::Evaluator evaluator(context, spline, vulkan::Precision::f32);
