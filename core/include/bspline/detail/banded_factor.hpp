@@ -112,12 +112,17 @@ struct Substitution {
   // Step k of forward substitution: needs pivot[k] and the multipliers of column k. Inlined
   // like BandedLU::eliminate, whose steps it follows.
   [[gnu::always_inline]] void forward_step(std::size_t k) {
-    const std::size_t c = columns();
     while (active_end < f.n && f.active(active_end, k)) equilibrate(active_end++);
+    forward_step(k, active_end);
+  }
+  // The same where rows [k, end) are the ones active at step k, their right-hand sides
+  // equilibrated already (the factorization does that as it builds each row).
+  [[gnu::always_inline]] void forward_step(std::size_t k, std::size_t end) const {
+    const std::size_t c = columns();
     const std::size_t p = k + f.info[k].pivot;
     if (p != k) std::swap_ranges(b + k * c, b + (k + 1) * c, b + p * c);
     const double* bk = b + k * c;
-    for (std::size_t i = 1; k + i < active_end; ++i) {
+    for (std::size_t i = 1; k + i < end; ++i) {
       const double l = f.lower(k, i);
       double* br = b + (k + i) * c;
       for (std::size_t j = 0; j < c; ++j) br[j] -= l * bk[j];
@@ -220,6 +225,7 @@ void BandedLU::factor(Rows& rows, Substitution* substitution) {
     if (exponent == 0) return;
     const double factor = detail::power_of_two(-exponent);
     for (std::size_t s = 0; s < w; ++s) row[s] *= factor;
+    if (substitution != nullptr) substitution->equilibrate(r);
   };
   const double negligible = singular_threshold(1.0, w);
   // Rows are built a few steps ahead of the elimination, after each step in program order:
@@ -244,7 +250,7 @@ void BandedLU::factor(Rows& rows, Substitution* substitution) {
     } else {
       eliminate<0, 0>(k, below, right, negligible, growth);
     }
-    if (substitution != nullptr) substitution->forward_step(k);
+    if (substitution != nullptr) substitution->forward_step(k, active_end);
     for (const std::size_t end = std::min(n, active_end + lookahead); built < end;) build(built++);
   }
   growth_ = growth;
