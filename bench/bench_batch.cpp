@@ -6,6 +6,7 @@
 // thread and on all. Usage: bench_batch [curves = 10000] [samples per curve = 1000] [--device S]
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -91,27 +92,45 @@ int main(int argc, char** argv) {
   vulkan::BatchPlan plan = batch.plan(requests, vulkan::Layout::packed);
   vulkan::Buffer batch_out(context, plan.placement().end, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, false);
   batch.evaluate_into(plan, batch_out.handle());  // first use: pipeline creation
-  const double batch_seconds = best_seconds(5, [&] { batch.evaluate_into(plan, batch_out.handle()); });
 
   // Single curves, the same number of samples in one dispatch each.
-  auto single_rate = [&](const Spline& spline) {
+  struct Single {
+    vulkan::Evaluator evaluator;
+    vulkan::Buffer out;
+    double a, b;
+  };
+  auto make_single = [&](const Spline& spline) {
     vulkan::EvaluatorOptions single_options;
     single_options.chunk_bytes = total * d * sizeof(float);
-    vulkan::Evaluator single(context, spline, vulkan::Precision::f32, single_options);
-    vulkan::Buffer out(context, total * d * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, false);
-    const double a = spline.domain_begin(), b = spline.domain_end();
-    single.evaluate_uniform_into(out.handle(), 0, total, a, b);
-    return static_cast<double>(total) / best_seconds(5, [&] { single.evaluate_uniform_into(out.handle(), 0, total, a, b); }) / 1e6;
+    Single single{vulkan::Evaluator(context, spline, vulkan::Precision::f32, single_options),
+                  vulkan::Buffer(context, total * d * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, false),
+                  spline.domain_begin(), spline.domain_end()};
+    single.evaluator.evaluate_uniform_into(single.out.handle(), 0, total, single.a, single.b);  // pipeline
+    return single;
+  };
+  auto time_single = [&](Single& single) {
+    return best_seconds(1, [&] {
+      single.evaluator.evaluate_uniform_into(single.out.handle(), 0, total, single.a, single.b);
+    });
   };
   std::vector<double> long_t, long_p;
   double t = 0;
   for (std::size_t k = 0; k < points; ++k) long_t.push_back(t += gap(random));
   for (std::size_t k = 0; k < points * d; ++k) long_p.push_back(value(random));
   const Spline long_curve = interpolate({long_t, long_p, d}, 3, Boundary::natural());
-  const double equal_density = single_rate(long_curve);
+  Single equal = make_single(long_curve);
   const Spline& short_curve = *std::max_element(
       splines.begin(), splines.end(), [](const Spline& x, const Spline& y) { return x.intervals() < y.intervals(); });
-  const double dense = single_rate(short_curve);
+  Single dense_single = make_single(short_curve);
+  // The best of five alternated rounds: the host throttles this kind of VM for seconds at a time.
+  double batch_seconds = INFINITY, equal_seconds = INFINITY, dense_seconds = INFINITY;
+  for (int round = 0; round < 5; ++round) {
+    batch_seconds = std::min(batch_seconds, best_seconds(1, [&] { batch.evaluate_into(plan, batch_out.handle()); }));
+    equal_seconds = std::min(equal_seconds, time_single(equal));
+    dense_seconds = std::min(dense_seconds, time_single(dense_single));
+  }
+  const double equal_density = static_cast<double>(total) / equal_seconds / 1e6;
+  const double dense = static_cast<double>(total) / dense_seconds / 1e6;
 
   const double batch_rate = static_cast<double>(total) / batch_seconds / 1e6;
   std::printf("batch   %zu curves x %zu samples, one dispatch:        %7.1f Msamples/s\n", curves, per_curve, batch_rate);
