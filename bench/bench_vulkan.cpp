@@ -2,7 +2,8 @@
 // m = 1e6 natural cubic (the data of bench_core) in float32 and float64, beside the
 // write-only shader (the device's write bound) and the single-thread CPU path (each the best of
 // three, alternated); the pipeline creation time and the first-dispatch latency; and a
-// 1e9-sample float32 stream with its peak memory. Usage: bench_vulkan [samples = 1e8] [--intervals m = 1e6] [--device SELECTOR] [--billion]
+// 1e9-sample float32 stream with its peak memory.
+// Usage: bench_vulkan [samples = 1e8] [--intervals m = 1e6] [--device SELECTOR] [--billion]
 #include <sys/resource.h>
 
 #include <algorithm>
