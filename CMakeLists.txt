@@ -18,9 +18,11 @@ include(GNUInstallDirs)
 
 if(BSPLINE_SANITIZE OR BSPLINE_FUZZ)
   # Every object, so that a report points into the project's code wherever it starts.
-  # -UNDEBUG: the kernels' assertions run too, whatever the build type.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -UNDEBUG)
-  add_link_options(-fsanitize=address,undefined)
+  # -UNDEBUG: the kernels' assertions run too, whatever the build type. float-cast-overflow is
+  # not part of "undefined": a double too large for its integer (a span guess from a huge t).
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -UNDEBUG)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 if(BSPLINE_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

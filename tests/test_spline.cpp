@@ -105,6 +105,22 @@ TEST(Spline, ExtrapolationModes) {
   EXPECT_THROW(parse_extrapolation("wrap"), Error);
 }
 
+// Far outside, the span guess must not overflow its conversion: each rule still holds.
+TEST(Spline, HugeAndInfiniteSamplesFollowTheirRule) {
+  const Spline s = seed_spline();
+  const double b = s.domain_end();
+  const std::vector<double> far = {b, 1e300, INFINITY, -1e300, -INFINITY, b};
+  std::vector<double> out(far.size());
+  s.evaluate(far, out, 0, Extrapolation::clamp);
+  for (std::size_t i = 1; i < 3; ++i) EXPECT_EQ(out[i], s.evaluate(b)[0]);
+  for (std::size_t i = 3; i < 5; ++i) EXPECT_EQ(out[i], s.evaluate(s.domain_begin())[0]);
+  s.evaluate(far, out, 0, Extrapolation::nan);
+  for (std::size_t i = 1; i < 5; ++i) EXPECT_TRUE(std::isnan(out[i]));
+  s.evaluate(far, out, 0, Extrapolation::extend);  // the end pieces, overflowing to +-inf or NaN
+  EXPECT_EQ(out[0], s.evaluate(b)[0]);
+  EXPECT_EQ(out[5], s.evaluate(b)[0]);
+}
+
 TEST(Spline, PeriodicWrapsByDefault) {
   const std::vector<double> t = {0, 1, 2.5, 4};
   const std::vector<double> p = {0, 1, -1, 0};

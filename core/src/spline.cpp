@@ -74,7 +74,8 @@ using Block = double __attribute__((vector_size(block_lanes * sizeof(double))));
 // Writes f at samples x[0..count) of span j into value[0..count * d), block_lanes at a time:
 // the run of sorted samples that one knot interval holds shares its knots, reciprocals and
 // coefficients, so a block costs what one sample costs. Each lane gets exactly the value that
-// the scalar loop below gives it. Preconditions: count >= 1, and those of basis_functions.
+// basis_functions() of one double gives it. Preconditions: count >= 1, and those of
+// basis_functions.
 template <int FixedDegree>
 BSPLINE_VECTOR_CLONES void evaluate_run(const EvaluationJob& job, std::size_t j, const SpanReciprocals& inverse,
                                         const double* x, std::size_t count, double* value) {
@@ -115,9 +116,10 @@ void evaluate_samples(const EvaluationJob& job, std::span<const double> t, std::
   // Where the previous sample's span does not hold t, start from where t would lie if the knots
   // were uniform: exact for even spacing, a few gallops away for moderately uneven spacing.
   const double spans_per_unit = static_cast<double>(job.intervals) / period;
-  const auto uniform_guess = [&](double x) {
+  const double top = static_cast<double>(last_span - first_span);
+  const auto uniform_guess = [&](double x) {  // clamped before the conversion: t may be huge or inf
     const double guess = (x - a) * spans_per_unit;
-    return guess > 0 ? first_span + std::min(static_cast<std::size_t>(guess), last_span - first_span) : first_span;
+    return guess > 0 ? first_span + static_cast<std::size_t>(std::min(guess, top)) : first_span;
   };
   std::size_t hint = first_span;
   std::size_t cached_span = knots.size();  // the span whose reciprocals `inverse` holds
