@@ -10,6 +10,7 @@ add_library(bspline_core
   src/knots.cpp
   src/reciprocal_table.cpp
   src/spline.cpp
+  src/validate_points.cpp
   src/memory.cpp)
 add_library(bspline::core ALIAS bspline_core)
 set_target_properties(bspline_core PROPERTIES EXPORT_NAME core OUTPUT_NAME bspline_core)
