@@ -32,12 +32,16 @@ double peak_rss_gib() {
   return static_cast<double>(usage.ru_maxrss) / (1024.0 * 1024.0);
 }
 
-// Streams `count` uniform samples through the evaluator; returns samples per second.
+// Streams `count` uniform samples through the evaluator into host memory, in the evaluator's
+// precision (floats or doubles, as a caller that keeps them would); returns samples per second.
 double stream(vulkan::Evaluator& evaluator, std::size_t count, double a, double b, double& checksum) {
+  auto add = [&](std::size_t, auto values) { checksum += static_cast<double>(values[values.size() / 2]); };
   const auto start = Clock::now();
-  evaluator.evaluate_uniform(count, a, b, 0, {}, [&](std::size_t, std::span<const double> values) {
-    checksum += values[values.size() / 2];
-  });
+  if (evaluator.precision() == vulkan::Precision::f32) {
+    evaluator.evaluate_uniform(count, a, b, 0, {}, vulkan::FloatSampleSink(add));
+  } else {
+    evaluator.evaluate_uniform(count, a, b, 0, {}, vulkan::SampleSink(add));
+  }
   return static_cast<double>(count) / seconds_since(start);
 }
 
@@ -75,7 +79,9 @@ int main(int argc, char** argv) {
   const vulkan::DeviceInfo& info = context.info();
   std::printf("device: %s (%s, Vulkan %s)\n", info.name.c_str(), std::string(vulkan::type_name(info.type)).c_str(),
               vulkan::api_version_text(info.api_version).c_str());
-  std::printf("job: %zu uniform samples of an m = %zu natural cubic, values back into host memory\n", samples, m);
+  std::printf(
+      "job: %zu uniform samples of an m = %zu natural cubic, values back into host memory (as floats or doubles)\n",
+      samples, m);
   double checksum = 0;
   for (vulkan::Precision precision : {vulkan::Precision::f32, vulkan::Precision::f64}) {
     if (precision == vulkan::Precision::f64 && !info.float64) continue;

@@ -12,8 +12,9 @@
 layout(constant_id = 0) const int DEGREE = 3;
 layout(constant_id = 1) const int DIMENSION = 1;
 layout(constant_id = 2) const int DERIVATIVE = 0;
-// Consecutive samples per invocation (the host sets 32): like the CPU loop, a run reuses its span's knots and
-// reciprocals, which on SIMD-on-CPU devices (lavapipe) saves most of the gathers.
+// Consecutive samples per invocation (the host sets 512 on CPU devices, 32 on GPUs): like the
+// CPU loop, a run reuses its span's knots and reciprocals and steps to the next span, which on
+// SIMD-on-CPU devices (lavapipe) saves most of the gathers.
 layout(constant_id = 4) const int RUN = 1;
 layout(constant_id = 5) const int MAX_DEGREE = 3;
 layout(constant_id = 6) const int MAX_DIMENSION = 1;
@@ -172,6 +173,64 @@ uint next_curve_start(uint index) {
   return BATCH != 0 && index + 1u < job.curves ? curve_ints[(index + 1u) * CURVE_INTS + 10u] : 0xffffffffu;
 }
 
+// What a span's samples share, cached: its knots lambda[k] = l_{j-n+1+k}, k = 0..2n-1
+// (lambda[n-1] is l_j), its n+1 coefficients of d components, and span_reciprocals():
+// inverse[p(p-1)/2 + r] = 1 / (l_{j+r+1} - l_{j+r+1-p}). Each invocation's own (private)
+// variables, shared by load_span and next_span without copies: passed as inout arrays, their
+// copies made the driver's compiler (lavapipe's NIR) several times slower for high degrees.
+REAL lambda[2 * MAX_DEGREE];
+REAL c[(MAX_DEGREE + 1) * MAX_DIMENSION];
+REAL inverse[RECIPROCALS > 0 ? RECIPROCALS : 1];
+
+// Fills the cache for span j of `curve` (degree n, dimension d).
+void load_span(Curve curve, uint j, int n, int d) {
+  for (int k = 0; k < 2 * MAX_DEGREE; ++k) {
+    if (k < 2 * n) lambda[k] = knots[curve.knot_base + j - uint(n) + 1u + uint(k)];
+  }
+  const uint c_base = curve.coefficient_base + (j - uint(n)) * uint(d);
+  for (int k = 0; k < (MAX_DEGREE + 1) * MAX_DIMENSION; ++k) {
+    if (k < (n + 1) * d) c[k] = coefficients[c_base + uint(k)];
+  }
+  for (int p = 1; p <= MAX_DEGREE; ++p) {
+    for (int r = 0; r < MAX_DEGREE; ++r) {
+      if (p <= n && r < p) inverse[p * (p - 1) / 2 + r] = REAL(1) / (lambda[n + r] - lambda[n + r - p]);
+    }
+  }
+}
+
+// Turns span j - 1's cache into span j's: what the two share moves down one place,
+// and only one knot, d coefficients and one reciprocal per level are read or computed (the same
+// operands as load_span's, so the same values). Sorted samples take this step at every knot
+// they pass, load_span only after a search.
+void next_span(Curve curve, uint j, int n, int d) {
+  for (int k = 0; k < 2 * MAX_DEGREE; ++k) {
+    if (k < 2 * n - 1) {
+      lambda[k] = lambda[k + 1];
+    } else if (k == 2 * n - 1) {
+      lambda[k] = knots[curve.knot_base + j - uint(n) + 1u + uint(k)];
+    }
+  }
+  const uint c_base = curve.coefficient_base + (j - uint(n)) * uint(d);
+  for (int k = 0; k < (MAX_DEGREE + 1) * MAX_DIMENSION; ++k) {
+    if (k < n * d) {
+      c[k] = c[k + d];
+    } else if (k < (n + 1) * d) {
+      c[k] = coefficients[c_base + uint(k)];
+    }
+  }
+  for (int p = 1; p <= MAX_DEGREE; ++p) {
+    const int level = p * (p - 1) / 2;
+    for (int r = 0; r < MAX_DEGREE; ++r) {
+      if (p > n || r >= p) continue;
+      if (r < p - 1) {
+        inverse[level + r] = inverse[level + r + 1];
+      } else {
+        inverse[level + r] = REAL(1) / (lambda[n + r] - lambda[n + r - p]);
+      }
+    }
+  }
+}
+
 void main() {
   const uint team = gl_LocalInvocationID.x / uint(LANES);
   const uint first_sample = (gl_WorkGroupID.x * gl_WorkGroupSize.x + team * uint(LANES)) * uint(RUN) +
@@ -181,14 +240,12 @@ void main() {
   Curve curve = load_curve(curve_index);
   uint next_start = next_curve_start(curve_index);
   const uint none = 0xffffffffu;
-  uint cached_span = none;  // the span whose knots, coefficients and reciprocals are cached
-  REAL inverse[RECIPROCALS > 0 ? RECIPROCALS : 1];
-  REAL lambda[2 * MAX_DEGREE];
-  REAL c[(MAX_DEGREE + 1) * MAX_DIMENSION];
-  // One curve per pass of the outer loop (batches), one span per pass of the middle one; the
-  // inner loop evaluates the run's samples that lie in the span and reads no memory. On
-  // SIMD-on-CPU devices (lavapipe) every branch of the code runs for all lanes, taken or not, so
-  // a curve's and a span's loads sit where they run once per curve and span, not per sample.
+  uint cached_span = none;  // the span in the cache (lambda, c, inverse)
+  // Loops, outermost first: one curve per pass (batches), one span search per pass, one span per
+  // pass, one sample per pass. Only the innermost reads no memory. On SIMD-on-CPU devices
+  // (lavapipe) every branch of the code runs for all lanes, taken or not, so each piece of work
+  // sits in the loop that needs it least often: sorted samples search once per run and then
+  // step from span to span (next_span).
   // Every loop over degrees and components runs to the MAX_ bounds (specialization constants)
   // and skips what the curve does not need: unrolled, each array index is then a constant and
   // the arrays live in registers. lavapipe's compiler does not unroll a loop whose count is an
@@ -202,114 +259,101 @@ void main() {
     const uint last_span = first_span + curve.intervals - 1u;
     // A batch's table is relative to the target's start, job.output_base.
     const uint batch_base = BATCH != 0 ? job.output_base : 0u;
-    while (s < RUN) {  // one span per pass
+    while (s < RUN) {  // one search per pass
       uint g = first_sample + uint(s * LANES);
       if (g >= job.count) return;
       if (BATCH != 0 && g >= next_start) break;  // the next curve
       bool outside;
       REAL x = sample_position(curve, g, outside);
 
-      // The span: the previous sample's, or the next one, read from the cached knots (lambda[n-1]
-      // is l_j; the next span's end l_{j+2} is cached from degree 2 on); else a search from where
-      // t would lie if the knots were uniform.
-      uint j;
-      if (cached_span != none && x >= lambda[n - 1] && (x < lambda[n] || cached_span == last_span)) {
-        j = cached_span;
-      } else if (n >= 2 && cached_span != none && cached_span < last_span && x >= lambda[n] && x < lambda[n + 1]) {
-        j = cached_span + 1u;
-      } else {
-        const REAL guess = (x - curve.domain_a) * (REAL(curve.intervals) / (curve.domain_b - curve.domain_a));
-        j = find_span(x, guess > REAL(0) ? first_span + uint(min(guess, REAL(curve.intervals - 1u))) : first_span,
-                      curve.knot_base, first_span, last_span);
-      }
+      // The span, searched from where t would lie if the knots were uniform.
+      const REAL guess = (x - curve.domain_a) * (REAL(curve.intervals) / (curve.domain_b - curve.domain_a));
+      uint j = find_span(x, guess > REAL(0) ? first_span + uint(min(guess, REAL(curve.intervals - 1u))) : first_span,
+                         curve.knot_base, first_span, last_span);
+      if (j != cached_span) load_span(curve, j, n, d);
+      cached_span = j;
 
-      // A new span: its knots lambda[k] = l_{j-n+1+k}, k = 0..2n-1, its coefficients, and
-      // span_reciprocals(): inverse[p(p-1)/2 + r] = 1 / (l_{j+r+1} - l_{j+r+1-p}).
-      if (j != cached_span) {
-        for (int k = 0; k < 2 * MAX_DEGREE; ++k) {
-          if (k < 2 * n) lambda[k] = knots[curve.knot_base + j - first_span + 1u + uint(k)];
-        }
-        const uint c_base = curve.coefficient_base + (j - first_span) * uint(d);
-        for (int k = 0; k < (MAX_DEGREE + 1) * MAX_DIMENSION; ++k) {
-          if (k < (n + 1) * d) c[k] = coefficients[c_base + uint(k)];
-        }
-        for (int p = 1; p <= MAX_DEGREE; ++p) {
-          for (int r = 0; r < MAX_DEGREE; ++r) {
-            if (p <= n && r < p) inverse[p * (p - 1) / 2 + r] = REAL(1) / (lambda[n + r] - lambda[n + r - p]);
-          }
-        }
-        cached_span = j;
-      }
-
-      for (;;) {
-        // basis_functions(): the triangle, value levels then derivative levels. With TANGENTS the
-        // last level is run both ways: N the values, T the first derivatives.
-        precise REAL N[MAX_DEGREE + 1];
-        precise REAL T[MAX_DEGREE + 1];
-        N[0] = REAL(1);
-        const int value_levels = n - DERIVATIVE;
-        for (int p = 1; p <= MAX_DEGREE; ++p) {
-          if (p > n) continue;
-          const int level = p * (p - 1) / 2;
-          if (TANGENTS != 0 && p == n) {
+      bool run_done = false;
+      for (;;) {  // one span per pass
+        for (;;) {  // one sample per pass, x in span j (or NaN)
+          // basis_functions(): the triangle, value levels then derivative levels. With TANGENTS the
+          // last level is run both ways: N the values, T the first derivatives.
+          precise REAL N[MAX_DEGREE + 1];
+          precise REAL T[MAX_DEGREE + 1];
+          N[0] = REAL(1);
+          const int value_levels = n - DERIVATIVE;
+          for (int p = 1; p <= MAX_DEGREE; ++p) {
+            if (p > n) continue;
+            const int level = p * (p - 1) / 2;
+            if (TANGENTS != 0 && p == n) {
+              precise REAL saved = REAL(0);
+              for (int r = 0; r < MAX_DEGREE; ++r) {
+                if (r >= p) continue;
+                precise REAL temp = REAL(p) * N[r] * inverse[level + r];
+                T[r] = saved - temp;
+                saved = temp;
+              }
+              T[p] = saved;
+            }
             precise REAL saved = REAL(0);
-            for (int r = 0; r < MAX_DEGREE; ++r) {
-              if (r >= p) continue;
-              precise REAL temp = REAL(p) * N[r] * inverse[level + r];
-              T[r] = saved - temp;
-              saved = temp;
+            if (p <= value_levels) {
+              for (int r = 0; r < MAX_DEGREE; ++r) {
+                if (r >= p) continue;
+                precise REAL temp = N[r] * inverse[level + r];
+                N[r] = saved + (lambda[n + r] - x) * temp;
+                saved = (x - lambda[n + r - p]) * temp;
+              }
+            } else {
+              for (int r = 0; r < MAX_DEGREE; ++r) {
+                if (r >= p) continue;
+                precise REAL temp = REAL(p) * N[r] * inverse[level + r];
+                N[r] = saved - temp;
+                saved = temp;
+              }
             }
-            T[p] = saved;
+            N[p] = saved;
           }
-          precise REAL saved = REAL(0);
-          if (p <= value_levels) {
-            for (int r = 0; r < MAX_DEGREE; ++r) {
-              if (r >= p) continue;
-              precise REAL temp = N[r] * inverse[level + r];
-              N[r] = saved + (lambda[n + r] - x) * temp;
-              saved = (x - lambda[n + r - p]) * temp;
-            }
-          } else {
-            for (int r = 0; r < MAX_DEGREE; ++r) {
-              if (r >= p) continue;
-              precise REAL temp = REAL(p) * N[r] * inverse[level + r];
-              N[r] = saved - temp;
-              saved = temp;
-            }
-          }
-          N[p] = saved;
-        }
 
-        // NaN outside (Extrapolation::nan), else zero above the degree, else the sum.
-        const uint local = g - curve.sample_start;
-        const uint out_base = batch_base + curve.output_base + local * curve.stride;
-        const uint tangent_out = batch_base + curve.tangent_base + local * curve.stride;
-        for (int k = 0; k < MAX_DIMENSION; ++k) {
-          if (k >= d) continue;
-          precise REAL sum = REAL(0);
-          for (int r = 0; r <= MAX_DEGREE; ++r) {
-            if (r <= n) sum += c[r * d + k] * N[r];
-          }
-          values[out_base + uint(k)] = outside ? not_a_number() : (DERIVATIVE > n ? REAL(0) : sum);
-          if (TANGENTS != 0) {
-            precise REAL tangent = REAL(0);
+          // NaN outside (Extrapolation::nan), else zero above the degree, else the sum.
+          const uint local = g - curve.sample_start;
+          const uint out_base = batch_base + curve.output_base + local * curve.stride;
+          const uint tangent_out = batch_base + curve.tangent_base + local * curve.stride;
+          for (int k = 0; k < MAX_DIMENSION; ++k) {
+            if (k >= d) continue;
+            precise REAL sum = REAL(0);
             for (int r = 0; r <= MAX_DEGREE; ++r) {
-              if (r <= n) tangent += c[r * d + k] * T[r];
+              if (r <= n) sum += c[r * d + k] * N[r];
             }
-            values[tangent_out + uint(k)] = outside ? not_a_number() : tangent;
+            values[out_base + uint(k)] = outside ? not_a_number() : (DERIVATIVE > n ? REAL(0) : sum);
+            if (TANGENTS != 0) {
+              precise REAL tangent = REAL(0);
+              for (int r = 0; r <= MAX_DEGREE; ++r) {
+                if (r <= n) tangent += c[r * d + k] * T[r];
+              }
+              values[tangent_out + uint(k)] = outside ? not_a_number() : tangent;
+            }
           }
-        }
 
-        // The next sample, while it lies in this span (or gets NaN) on the same curve.
-        ++s;
-        g = first_sample + uint(s * LANES);
-        if (s >= RUN || g >= job.count || (BATCH != 0 && g >= next_start)) break;
-        x = sample_position(curve, g, outside);
-        if (!outside && !(x >= lambda[n - 1] && (x < lambda[n] || j == last_span))) break;
+          // The next sample, while it lies in this span (or gets NaN) on the same curve.
+          ++s;
+          g = first_sample + uint(s * LANES);
+          run_done = s >= RUN || g >= job.count || (BATCH != 0 && g >= next_start);
+          if (run_done) break;
+          x = sample_position(curve, g, outside);
+          if (!outside && !(x >= lambda[n - 1] && (x < lambda[n] || j == last_span))) break;
+        }
+        // The sample left span j: on to span j + 1 if it lies there, else search.
+        if (run_done || j == last_span || !(x >= lambda[n])) break;
+        ++j;
+        next_span(curve, j, n, d);
+        cached_span = j;
+        if (!(x < lambda[n] || j == last_span)) break;  // beyond it too
       }
+      if (run_done) break;
     }
     if (BATCH == 0 || s >= RUN) return;
     const uint g = first_sample + uint(s * LANES);
+    if (g >= job.count) return;
     while (g >= next_start) {
       curve = load_curve(++curve_index);
       next_start = next_curve_start(curve_index);

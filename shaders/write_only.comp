@@ -1,16 +1,21 @@
 #version 450
 // The device's write bound for the benchmark: as many values written as evaluate.comp writes,
+// to the same places from the same invocations (RUN samples each, LANES of them interleaved),
 // with no work to compute them.
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 
 layout(constant_id = 1) const int DIMENSION = 1;
-layout(constant_id = 4) const int RUN = 1;  // samples per invocation, as in evaluate.comp
+layout(constant_id = 4) const int RUN = 1;
+layout(constant_id = 9) const int LANES = 1;
 
 void main() {
+  const uint team = gl_LocalInvocationID.x / uint(LANES);
+  const uint first_sample = (gl_WorkGroupID.x * gl_WorkGroupSize.x + team * uint(LANES)) * uint(RUN) +
+                            gl_LocalInvocationID.x % uint(LANES);
   for (int s = 0; s < RUN; ++s) {
-    const uint local = gl_GlobalInvocationID.x * uint(RUN) + uint(s);
-    if (local >= job.count) return;
-    for (int k = 0; k < DIMENSION; ++k) values[local * uint(DIMENSION) + uint(k)] = REAL(local);
+    const uint g = first_sample + uint(s * LANES);
+    if (g >= job.count) return;
+    for (int k = 0; k < DIMENSION; ++k) values[g * uint(DIMENSION) + uint(k)] = REAL(g);
   }
 }

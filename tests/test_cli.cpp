@@ -194,6 +194,22 @@ TEST_F(Cli, GpuFloat64EqualsTheCpuDigitForDigit) {
   const Result f32 = run("sample seed.csv --count 11 --device gpu:0 --precision f32");
   ASSERT_EQ(f32.code, 0) << f32.err;
   EXPECT_EQ(lines_of(f32.out).size(), 12u);
+  // .f32 takes the device's floats as they are (a float sink): the .f64 file's values, which are
+  // the same floats widened, written as floats.
+  ASSERT_EQ(run("sample seed.csv --count 3001 --range -1:13 --device gpu --precision f32 -o g.f32").code, 0);
+  ASSERT_EQ(run("sample seed.csv --count 3001 --range -1:13 --device gpu --precision f32 -o g.f64").code, 0);
+  const std::string floats = read("g.f32");
+  const std::string doubles = read("g.f64");
+  ASSERT_EQ(floats.size(), 3001u * 4);
+  ASSERT_EQ(doubles.size(), 3001u * 8);
+  for (std::size_t i = 0; i < 3001; ++i) {
+    float f;
+    double v;
+    std::memcpy(&f, floats.data() + i * 4, 4);
+    std::memcpy(&v, doubles.data() + i * 8, 8);
+    ASSERT_EQ(f, static_cast<float>(v)) << i;
+    ASSERT_EQ(static_cast<double>(f), v) << i;  // float32 work: the double is a float
+  }
 }
 
 TEST_F(Cli, AutoFallsBackToTheCpuWithANote) {

@@ -258,6 +258,65 @@ TEST_F(Vulkan, InterleavedLanesGiveTheSameSamplesAsOneRunEach) {
   }
 }
 
+// A run of one sample per invocation searches for every span; longer runs step from span to
+// span (next_span in shaders/evaluate.comp) and search only where a sample skips one. Dense and
+// sparse grids past both ends, and unsorted positions, for degrees 1..7: the same bits.
+TEST_F(Vulkan, RunLengthsGiveIdenticalResults) {
+  const std::vector<double> t = oracle::irregular_t(40, 14);
+  const std::vector<double> p = oracle::random_values(40 * 2, 15);
+  const Precision precision = context_->info().float64 ? Precision::f64 : Precision::f32;
+  for (int degree = 1; degree <= 7; ++degree) {
+    const Spline spline = interpolate({t, p, 2}, degree, clamped_for(degree, 2));
+    auto run = [&](std::uint32_t samples_per_invocation) {
+      EvaluatorOptions options;
+      options.samples_per_invocation = samples_per_invocation;
+      Evaluator evaluator(*context_, spline, precision, options);
+      std::vector<double> out;
+      const auto collect = [&](std::size_t, std::span<const double> v) { out.insert(out.end(), v.begin(), v.end()); };
+      evaluator.evaluate_uniform(3001, t.front() - 0.5, t.back() + 0.5, 0, {}, collect);  // ~75 per interval
+      evaluator.evaluate_uniform(53, t.front() - 0.5, t.back() + 0.5, 1, {}, collect);    // some skip a span
+      const std::vector<double> at = evaluator.evaluate_at(positions_for(t, 9), 0);
+      out.insert(out.end(), at.begin(), at.end());
+      return out;
+    };
+    const std::vector<double> searched = run(1);
+    EXPECT_EQ(run(32), searched) << "degree " << degree;
+    EXPECT_EQ(run(512), searched) << "degree " << degree;
+  }
+}
+
+// The float sink gets the device's floats (f32) or the doubles rounded to float (f64): the
+// double sink's values, as floats.
+TEST_F(Vulkan, FloatSinkGetsTheValuesAsFloats) {
+  const std::vector<double> t = oracle::irregular_t(30, 16);
+  const Spline spline = interpolate({t, oracle::random_values(30 * 3, 17), 3}, 3, Boundary::natural());
+  std::vector<Precision> precisions = {Precision::f32};
+  if (context_->info().float64) precisions.push_back(Precision::f64);
+  for (Precision precision : precisions) {
+    EvaluatorOptions options;
+    options.chunk_samples = 500;  // several chunks
+    Evaluator evaluator(*context_, spline, precision, options);
+    std::vector<double> doubles;
+    std::vector<float> floats;
+    std::vector<std::size_t> firsts;
+    evaluator.evaluate_uniform(1234, t.front(), t.back(), 1, {}, [&](std::size_t, std::span<const double> v) {
+      doubles.insert(doubles.end(), v.begin(), v.end());
+    });
+    evaluator.evaluate_uniform(1234, t.front(), t.back(), 1, {}, [&](std::size_t first, std::span<const float> v) {
+      firsts.push_back(first);
+      floats.insert(floats.end(), v.begin(), v.end());
+    });
+    const std::vector<double> x = positions_for(t, 11);
+    const std::vector<double> at = evaluator.evaluate_at(x, 0);
+    doubles.insert(doubles.end(), at.begin(), at.end());
+    evaluator.evaluate_at(
+        x, 0, {}, [&](std::size_t, std::span<const float> v) { floats.insert(floats.end(), v.begin(), v.end()); });
+    ASSERT_EQ(floats.size(), doubles.size());
+    for (std::size_t i = 0; i < floats.size(); ++i) ASSERT_EQ(floats[i], static_cast<float>(doubles[i])) << i;
+    EXPECT_EQ(firsts, (std::vector<std::size_t>{0, 500, 1000}));
+  }
+}
+
 TEST_F(Vulkan, StagedOutputEqualsDirectOutput) {
   const std::vector<double> t = oracle::irregular_t(50, 31);
   const std::vector<double> p = oracle::random_values(50 * 2, 32);

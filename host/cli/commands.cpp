@@ -251,15 +251,21 @@ void run_sample(const SampleOptions& options) {
   // The device computes its own positions: the host works them out only for formats that hold them.
   std::vector<double> t(!evaluator || writer.writes_positions() ? chunk : 0);
   if (evaluator) {
-    const vulkan::SampleSink sink = [&](std::size_t first, std::span<const double> values) {
-      const std::span<double> chunk_t(t.data(), t.empty() ? 0 : values.size() / spline.dimension());
-      positions_of(first, chunk_t);
-      writer.write(chunk_t, values);
+    auto evaluate = [&](const auto& sink) {
+      if (options.at) {
+        evaluator->evaluate_at(positions, options.derivative, how, sink);
+      } else {
+        evaluator->evaluate_uniform(total, a, b, options.derivative, how, sink);
+      }
     };
-    if (options.at) {
-      evaluator->evaluate_at(positions, options.derivative, how, sink);
+    if (format == SampleFormat::f32) {  // floats: from float32 work, written without a conversion
+      evaluate(vulkan::FloatSampleSink([&](std::size_t, std::span<const float> values) { writer.write(values); }));
     } else {
-      evaluator->evaluate_uniform(total, a, b, options.derivative, how, sink);
+      evaluate(vulkan::SampleSink([&](std::size_t first, std::span<const double> values) {
+        const std::span<double> chunk_t(t.data(), t.empty() ? 0 : values.size() / spline.dimension());
+        positions_of(first, chunk_t);
+        writer.write(chunk_t, values);
+      }));
     }
   } else {
     std::vector<double> values(t.size() * spline.dimension());

@@ -171,6 +171,11 @@ SampleWriter::SampleWriter(OutputFile& file, SampleFormat format, std::size_t di
   }
 }
 
+void SampleWriter::write(std::span<const float> values) {
+  assert(format_ == SampleFormat::f32);
+  file_.write(std::string_view(reinterpret_cast<const char*>(values.data()), values.size_bytes()));
+}
+
 void SampleWriter::write(std::span<const double> t, std::span<const double> values) {
   const std::size_t d = dimension_;
   assert(!writes_positions() || t.size() * d == values.size());

@@ -55,6 +55,8 @@ class SampleWriter {
   // values: rows of `dimension` values, one per sample; t: the samples' positions, which only
   // formats that hold them read (see writes_positions(); the others take an empty t).
   void write(std::span<const double> t, std::span<const double> values);
+  // The same for SampleFormat::f32, from floats: written as they are.
+  void write(std::span<const float> values);
   bool writes_positions() const { return format_ == SampleFormat::csv || format_ == SampleFormat::npy; }
 
  private:

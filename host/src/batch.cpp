@@ -45,7 +45,7 @@ Batch::Batch(const Context& context, std::span<const Spline> splines, Precision 
                       "Vulkan device '" + info.name + "' has no shaderFloat64: use --precision f32");
   }
   options_.workgroup_size = std::clamp<std::uint32_t>(options_.workgroup_size, 1, info.max_workgroup_size_x);
-  options_.samples_per_invocation = std::max<std::uint32_t>(options_.samples_per_invocation, 1);
+  options_.samples_per_invocation = detail::samples_per_invocation(options_.samples_per_invocation, info.type);
   std::vector<double> knots, coefficients;
   for (const Spline& spline : splines) {
     curves_.push_back({spline.degree(), spline.dimension(), spline.intervals(), knots.size(), coefficients.size(),

@@ -71,7 +71,7 @@ Evaluator::Evaluator(const Context& context, const Spline& spline, Precision pre
     // Chunks: within maxStorageBufferRange, maxComputeWorkGroupCount.x groups and chunk_bytes.
     const std::size_t per_sample = dimension_ * real_size_;
     options_.workgroup_size = std::clamp<std::uint32_t>(options_.workgroup_size, 1, info.max_workgroup_size_x);
-    options_.samples_per_invocation = std::max<std::uint32_t>(options_.samples_per_invocation, 1);
+    options_.samples_per_invocation = detail::samples_per_invocation(options_.samples_per_invocation, info.type);
     chunk_samples_ = std::min({static_cast<std::size_t>(info.max_storage_buffer_range / per_sample),
                                static_cast<std::size_t>(info.max_workgroup_count_x) * options_.workgroup_size *
                                    options_.samples_per_invocation,
@@ -227,16 +227,30 @@ detail::Specialization Evaluator::specialization(const Job& job, bool tangents) 
 
 void Evaluator::evaluate_uniform(std::size_t count, double a, double b, int order, std::optional<Extrapolation> mode,
                                  const SampleSink& sink) {
-  run(make_job(a, b, count, false, order, mode), {}, sink);
+  run(make_job(a, b, count, false, order, mode), {}, {.doubles = &sink});
 }
 
-void Evaluator::evaluate_at(std::span<const double> t, int order, std::optional<Extrapolation> mode,
-                            const SampleSink& sink) {
+void Evaluator::evaluate_uniform(std::size_t count, double a, double b, int order, std::optional<Extrapolation> mode,
+                                 const FloatSampleSink& sink) {
+  run(make_job(a, b, count, false, order, mode), {}, {.floats = &sink});
+}
+
+Evaluator::Job Evaluator::explicit_job(std::span<const double> t, int order, std::optional<Extrapolation> mode) const {
   if (mode.value_or(default_mode_) == Extrapolation::error) {
     require_inside(t, domain_a_, domain_b_);
     mode = Extrapolation::extend;  // checked: none is outside
   }
-  run(make_job(0, 0, t.size(), true, order, mode), t, sink);
+  return make_job(0, 0, t.size(), true, order, mode);
+}
+
+void Evaluator::evaluate_at(std::span<const double> t, int order, std::optional<Extrapolation> mode,
+                            const SampleSink& sink) {
+  run(explicit_job(t, order, mode), t, {.doubles = &sink});
+}
+
+void Evaluator::evaluate_at(std::span<const double> t, int order, std::optional<Extrapolation> mode,
+                            const FloatSampleSink& sink) {
+  run(explicit_job(t, order, mode), t, {.floats = &sink});
 }
 
 std::vector<double> Evaluator::evaluate_at(std::span<const double> t, int order, std::optional<Extrapolation> mode) {
@@ -329,7 +343,7 @@ void Evaluator::evaluate_uniform_into(VkBuffer buffer, VkDeviceSize offset, std:
   });
 }
 
-void Evaluator::run(const Job& job, std::span<const double> positions, const SampleSink& sink) {
+void Evaluator::run(const Job& job, std::span<const double> positions, const Sink& sink) {
   const auto start = Clock::now();
   stats_.chunks = 0;
   if (job.total == 0) return;
@@ -432,19 +446,38 @@ void Evaluator::record_and_submit(Slot& slot, const Job& job, std::size_t first,
   slot.count = count;
 }
 
-void Evaluator::deliver(Slot& slot, const SampleSink& sink) {
+namespace {
+
+// `values` as To, in `buffer` (grown as needed).
+template <typename To, typename From>
+std::span<const To> convert(std::span<const From> values, bspline::detail::Vector<To>& buffer) {
+  buffer.resize(values.size());
+  std::copy(values.begin(), values.end(), buffer.begin());
+  return {buffer.data(), values.size()};
+}
+
+}  // namespace
+
+void Evaluator::deliver(Slot& slot, const Sink& sink) {
   const VolkDeviceTable& vk = context_->table();
   check(vk.vkWaitForFences(context_->device(), 1, &slot.fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
   slot.busy = false;
   const void* data = slot.staging.handle() != VK_NULL_HANDLE ? slot.staging.mapped() : slot.values.mapped();
   const std::size_t n = slot.count * dimension_;
   if (precision_ == Precision::f64) {
-    sink(slot.first, std::span<const double>(static_cast<const double*>(data), n));
+    const std::span<const double> values(static_cast<const double*>(data), n);
+    if (sink.doubles) {
+      (*sink.doubles)(slot.first, values);
+    } else {
+      (*sink.floats)(slot.first, convert(values, as_floats_));
+    }
   } else {
-    converted_.resize(n);
-    const float* values = static_cast<const float*>(data);
-    for (std::size_t i = 0; i < n; ++i) converted_[i] = values[i];
-    sink(slot.first, converted_);
+    const std::span<const float> values(static_cast<const float*>(data), n);
+    if (sink.floats) {
+      (*sink.floats)(slot.first, values);
+    } else {
+      (*sink.doubles)(slot.first, convert(values, as_doubles_));
+    }
   }
 }
 

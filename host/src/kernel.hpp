@@ -40,6 +40,15 @@ inline std::int32_t interleaved_lanes(std::uint32_t subgroup_size, std::uint32_t
                                                                            : 1;
 }
 
+// The shader's RUN (samples per invocation) for EvaluatorOptions::samples_per_invocation, 0
+// being automatic. Where the device is a CPU (lavapipe), all of an invocation's code runs for
+// every lane: a long run spends its span search once over 512 sorted samples (1.6x the rate of
+// 32 there). A GPU wants many invocations in flight instead, and keeps 32.
+inline std::uint32_t samples_per_invocation(std::uint32_t requested, VkPhysicalDeviceType type) {
+  if (requested > 0) return requested;
+  return type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 512 : 32;
+}
+
 // The push constants (shaders/common.glsl, `Job`), as doubles; converted to the shader's
 // precision when pushed.
 struct JobConstants {

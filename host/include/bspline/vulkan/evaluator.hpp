@@ -33,7 +33,8 @@ struct EvaluatorOptions {
   std::size_t chunk_samples = 0;      // 0: as large as the limits and `chunk_bytes` allow
   std::size_t chunk_bytes = 8 << 20;  // per output buffer (two are in flight)
   std::uint32_t workgroup_size = 64;
-  std::uint32_t samples_per_invocation = 32;  // consecutive samples one invocation evaluates
+  // Consecutive samples one invocation evaluates; 0: 512 on CPU devices (lavapipe), 32 elsewhere.
+  std::uint32_t samples_per_invocation = 0;
   Kernel kernel = Kernel::evaluate;
   // Output through a device-local buffer and a staging copy even where device-local memory is
   // host-visible (as on discrete GPUs without it; lets lavapipe test that path).
@@ -43,6 +44,9 @@ struct EvaluatorOptions {
 // Receives consecutive chunks, in order: the index of the chunk's first sample and its values
 // (count x dimension, row-major, as doubles whatever the precision).
 using SampleSink = std::function<void(std::size_t first, std::span<const double> values)>;
+// The same as floats: with Precision::f32 the device's own results, handed over without a
+// copy (converted from doubles with Precision::f64).
+using FloatSampleSink = std::function<void(std::size_t first, std::span<const float> values)>;
 
 struct EvaluatorStats {
   double pipeline_seconds = 0;     // creating compute pipelines (first use of a derivative order)
@@ -113,8 +117,12 @@ class Evaluator {
   // Extrapolation::error refuses (bspline::Error(domain)) before any work.
   void evaluate_uniform(std::size_t count, double a, double b, int order, std::optional<Extrapolation> mode,
                         const SampleSink& sink);
+  void evaluate_uniform(std::size_t count, double a, double b, int order, std::optional<Extrapolation> mode,
+                        const FloatSampleSink& sink);
   // The same at explicit positions.
   void evaluate_at(std::span<const double> t, int order, std::optional<Extrapolation> mode, const SampleSink& sink);
+  void evaluate_at(std::span<const double> t, int order, std::optional<Extrapolation> mode,
+                   const FloatSampleSink& sink);
   // Collects evaluate_at into a vector (t.size() x dimension).
   std::vector<double> evaluate_at(std::span<const double> t, int order = 0, std::optional<Extrapolation> mode = {});
 
@@ -144,13 +152,20 @@ class Evaluator {
  private:
   struct Slot;
   struct Job;
+  // The caller's sink: one of the two.
+  struct Sink {
+    const SampleSink* doubles = nullptr;
+    const FloatSampleSink* floats = nullptr;
+  };
   void release() noexcept;
-  void run(const Job& job, std::span<const double> positions, const SampleSink& sink);
+  void run(const Job& job, std::span<const double> positions, const Sink& sink);
   void record_and_submit(Slot& slot, const Job& job, std::size_t first, std::size_t count,
                          std::span<const double> positions);
-  void deliver(Slot& slot, const SampleSink& sink);
+  void deliver(Slot& slot, const Sink& sink);
   Job make_job(double a, double b, std::size_t total, bool explicit_positions, int order,
                std::optional<Extrapolation> mode) const;
+  // make_job for evaluate_at, with its check of Extrapolation::error.
+  Job explicit_job(std::span<const double> t, int order, std::optional<Extrapolation> mode) const;
   detail::JobConstants job_constants(const Job& job) const;
   detail::Specialization specialization(const Job& job, bool tangents) const;
 
@@ -171,7 +186,9 @@ class Evaluator {
   std::vector<std::unique_ptr<Slot>> slots_;
   std::map<std::tuple<VkBuffer, VkDeviceSize, VkDeviceSize>, VkDescriptorSet> target_sets_;
   std::vector<VkDescriptorSet> spare_sets_;    // from forget(), rewritten before reuse
-  bspline::detail::Vector<double> converted_;  // f32 chunk values as doubles (huge pages)
+  // A chunk's values converted for the sink, where its precision is not the device's (huge pages).
+  bspline::detail::Vector<double> as_doubles_;
+  bspline::detail::Vector<float> as_floats_;
   EvaluatorStats stats_;
 };
 
