@@ -99,9 +99,10 @@ int main(int argc, char** argv) {
     vulkan::Buffer out;
     double a, b;
   };
-  auto make_single = [&](const Spline& spline) {
+  auto make_single = [&](const Spline& spline, std::uint32_t samples_per_invocation) {
     vulkan::EvaluatorOptions single_options;
     single_options.chunk_bytes = total * d * sizeof(float);
+    single_options.samples_per_invocation = samples_per_invocation;
     Single single{vulkan::Evaluator(context, spline, vulkan::Precision::f32, single_options),
                   vulkan::Buffer(context, total * d * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, false),
                   spline.domain_begin(), spline.domain_end()};
@@ -118,27 +119,36 @@ int main(int argc, char** argv) {
   for (std::size_t k = 0; k < points; ++k) long_t.push_back(t += gap(random));
   for (std::size_t k = 0; k < points * d; ++k) long_p.push_back(value(random));
   const Spline long_curve = interpolate({long_t, long_p, d}, 3, Boundary::natural());
-  Single equal = make_single(long_curve);
+  // The same density at the single curve's own run length (0: its default) and at the batch's.
+  Single equal = make_single(long_curve, 0);
+  Single equal_run = make_single(long_curve, batch.samples_per_invocation());
   const Spline& short_curve = *std::max_element(
       splines.begin(), splines.end(), [](const Spline& x, const Spline& y) { return x.intervals() < y.intervals(); });
-  Single dense_single = make_single(short_curve);
+  Single dense_single = make_single(short_curve, 0);
   // The best of five alternated rounds: the host throttles this kind of VM for seconds at a time.
-  double batch_seconds = INFINITY, equal_seconds = INFINITY, dense_seconds = INFINITY;
+  double batch_seconds = INFINITY, equal_seconds = INFINITY, equal_run_seconds = INFINITY, dense_seconds = INFINITY;
   for (int round = 0; round < 5; ++round) {
     batch_seconds = std::min(batch_seconds, best_seconds(1, [&] { batch.evaluate_into(plan, batch_out.handle()); }));
     equal_seconds = std::min(equal_seconds, time_single(equal));
+    equal_run_seconds = std::min(equal_run_seconds, time_single(equal_run));
     dense_seconds = std::min(dense_seconds, time_single(dense_single));
   }
   const double equal_density = static_cast<double>(total) / equal_seconds / 1e6;
+  const double equal_density_run = static_cast<double>(total) / equal_run_seconds / 1e6;
   const double dense = static_cast<double>(total) / dense_seconds / 1e6;
 
   const double batch_rate = static_cast<double>(total) / batch_seconds / 1e6;
   std::printf("batch   %zu curves x %zu samples, one dispatch:        %7.1f Msamples/s\n", curves, per_curve, batch_rate);
-  std::printf("single  1 curve of %zu points x %zu samples (same density): %7.1f Msamples/s\n", points, total,
-              equal_density);
+  std::printf(
+      "single  1 curve of %zu points x %zu samples (same density): %7.1f Msamples/s   (%u samples an invocation)\n",
+      points, total, equal_density, equal.evaluator.samples_per_invocation());
+  std::printf("single  the same, at the batch's %u samples an invocation:      %7.1f Msamples/s\n",
+              batch.samples_per_invocation(), equal_density_run);
   std::printf("single  1 curve of %zu points x %zu samples (dense):        %7.1f Msamples/s\n", short_curve.intervals() + 1,
               total, dense);
-  std::printf("batch / single at the same density: %.0f%% (target >= 80%%); batch pipeline %.1f ms\n",
-              100 * batch_rate / equal_density, batch.pipeline_seconds() * 1e3);
+  std::printf(
+      "batch / single at the same density and run length: %.0f%% (target >= 80%%); at the single's own: %.0f%%; "
+      "batch pipeline %.1f ms\n",
+      100 * batch_rate / equal_density_run, 100 * batch_rate / equal_density, batch.pipeline_seconds() * 1e3);
   return 0;
 }

@@ -30,6 +30,11 @@ layout(constant_id = 10) const int EXPLICIT = 0;  // 1: t from positions[], 0: t
 // and explicit positions). A specialization for uniform grids, because lavapipe runs every
 // mode's code for every sample otherwise.
 layout(constant_id = 11) const int EXTRAPOLATION = -1;
+// Knots a run may step past (next_span) without a sample in them before it searches instead.
+// On lavapipe a lane that leaves the span loop to search idles until the vector's other lanes
+// leave it too, so sorted grids that skip a few knots (irregular knots) walk; the host sets 1
+// (search after one step) for explicit positions and sparse grids.
+layout(constant_id = 12) const int WALK = 1;
 
 const int RECIPROCALS = MAX_DEGREE * (MAX_DEGREE + 1) / 2;
 
@@ -274,8 +279,9 @@ void main() {
       cached_span = j;
 
       bool run_done = false;
-      for (;;) {  // one span per pass
-        for (;;) {  // one sample per pass, x in span j (or NaN)
+      bool inside = true;  // x lies in span j (or gets NaN): the search's span holds it
+      for (int walked = 0;;) {  // one span per pass
+        for (; inside;) {  // one sample per pass, x in span j (or NaN)
           // basis_functions(): the triangle, value levels then derivative levels. With TANGENTS the
           // last level is run both ways: N the values, T the first derivatives.
           precise REAL N[MAX_DEGREE + 1];
@@ -342,12 +348,14 @@ void main() {
           x = sample_position(curve, g, outside);
           if (!outside && !(x >= lambda[n - 1] && (x < lambda[n] || j == last_span))) break;
         }
-        // The sample left span j: on to span j + 1 if it lies there, else search.
-        if (run_done || j == last_span || !(x >= lambda[n])) break;
+        // The sample lies past span j: step on, up to WALK knots without a sample, else search.
+        if (inside) walked = 0;
+        if (run_done || j == last_span || !(x >= lambda[n]) || walked == WALK) break;
+        ++walked;
         ++j;
         next_span(curve, j, n, d);
         cached_span = j;
-        if (!(x < lambda[n] || j == last_span)) break;  // beyond it too
+        inside = x < lambda[n] || j == last_span;  // x >= lambda[n - 1], the knot just passed
       }
       if (run_done) break;
     }

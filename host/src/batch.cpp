@@ -45,7 +45,7 @@ Batch::Batch(const Context& context, std::span<const Spline> splines, Precision 
                       "Vulkan device '" + info.name + "' has no shaderFloat64: use --precision f32");
   }
   options_.workgroup_size = std::clamp<std::uint32_t>(options_.workgroup_size, 1, info.max_workgroup_size_x);
-  options_.samples_per_invocation = detail::samples_per_invocation(options_.samples_per_invocation, info.type);
+  options_.samples_per_invocation = detail::samples_per_invocation(options_.samples_per_invocation, info.type, true);
   std::vector<double> knots, coefficients;
   for (const Spline& spline : splines) {
     curves_.push_back({spline.degree(), spline.dimension(), spline.intervals(), knots.size(), coefficients.size(),
@@ -245,7 +245,8 @@ void Batch::record(VkCommandBuffer command, BatchPlan& plan, VkBuffer buffer, Vk
       detail::interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size, plan.samples_,
                                 plan.intervals_),
       0,
-      plan.extrapolation_};
+      plan.extrapolation_,
+      detail::walk_knots(false, plan.samples_, plan.intervals_)};
   detail::record_barrier(context_->table(), command, barriers.before, true);
   kernel_->record_dispatch(command, specialization, found->second, job);
   detail::record_barrier(context_->table(), command, barriers.after, false);

@@ -71,7 +71,7 @@ Evaluator::Evaluator(const Context& context, const Spline& spline, Precision pre
     // Chunks: within maxStorageBufferRange, maxComputeWorkGroupCount.x groups and chunk_bytes.
     const std::size_t per_sample = dimension_ * real_size_;
     options_.workgroup_size = std::clamp<std::uint32_t>(options_.workgroup_size, 1, info.max_workgroup_size_x);
-    options_.samples_per_invocation = detail::samples_per_invocation(options_.samples_per_invocation, info.type);
+    options_.samples_per_invocation = detail::samples_per_invocation(options_.samples_per_invocation, info.type, false);
     chunk_samples_ = std::min({static_cast<std::size_t>(info.max_storage_buffer_range / per_sample),
                                static_cast<std::size_t>(info.max_workgroup_count_x) * options_.workgroup_size *
                                    options_.samples_per_invocation,
@@ -222,7 +222,8 @@ detail::Specialization Evaluator::specialization(const Job& job, bool tangents) 
           job.explicit_positions ? 1 : 0,
           // Uniform grids, the dense jobs, get a pipeline per mode; explicit t reads the mode
           // (a pipeline per mode there would multiply the pipelines for little).
-          job.explicit_positions ? -1 : static_cast<std::int32_t>(job.extrapolation)};
+          job.explicit_positions ? -1 : static_cast<std::int32_t>(job.extrapolation),
+          detail::walk_knots(job.explicit_positions, job.total, intervals_)};
 }
 
 void Evaluator::evaluate_uniform(std::size_t count, double a, double b, int order, std::optional<Extrapolation> mode,

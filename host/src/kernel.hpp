@@ -21,11 +21,11 @@
 
 namespace bspline::vulkan::detail {
 
-// The specialization constants of shaders/evaluate.comp (ids 0..8); write_only.comp reads
+// The specialization constants of shaders/evaluate.comp (ids 0..12); write_only.comp reads
 // dimension and run.
 struct Specialization {
   std::int32_t degree = 0, dimension = 0, derivative = 0, workgroup = 64, run = 1, max_degree = 1, max_dimension = 1,
-               batch = 0, tangents = 0, lanes = 1, explicit_positions = 0, extrapolation = -1;
+               batch = 0, tangents = 0, lanes = 1, explicit_positions = 0, extrapolation = -1, walk = 1;
   auto operator<=>(const Specialization&) const = default;
 };
 
@@ -42,11 +42,20 @@ inline std::int32_t interleaved_lanes(std::uint32_t subgroup_size, std::uint32_t
 
 // The shader's RUN (samples per invocation) for EvaluatorOptions::samples_per_invocation, 0
 // being automatic. Where the device is a CPU (lavapipe), all of an invocation's code runs for
-// every lane: a long run spends its span search once over 512 sorted samples (1.6x the rate of
-// 32 there). A GPU wants many invocations in flight instead, and keeps 32.
-inline std::uint32_t samples_per_invocation(std::uint32_t requested, VkPhysicalDeviceType type) {
+// every lane: a single curve's long run spends its one span search over 512 sorted samples
+// (1.3x the rate of 32 at 100 samples per interval). A batch keeps 32 there, which measured
+// best for it (longer runs spread a SIMD vector's lanes over several curves), and a GPU wants
+// many invocations in flight and keeps 32.
+inline std::uint32_t samples_per_invocation(std::uint32_t requested, VkPhysicalDeviceType type, bool batch) {
   if (requested > 0) return requested;
-  return type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 512 : 32;
+  return type == VK_PHYSICAL_DEVICE_TYPE_CPU && !batch ? 512 : 32;
+}
+
+// The shader's WALK (knots a run steps past before it searches): 32 for uniform grids with at
+// least a sample per four intervals, which skip a few knots where the knots are irregular; 1
+// for sparser grids and explicit positions, which may jump anywhere.
+inline std::int32_t walk_knots(bool explicit_positions, std::size_t samples, std::size_t intervals) {
+  return explicit_positions || samples * 4 < intervals ? 1 : 32;
 }
 
 // The push constants (shaders/common.glsl, `Job`), as doubles; converted to the shader's

@@ -106,6 +106,8 @@ class Batch {
                                std::optional<Extrapolation> mode = {}, BatchPlacement* placement = nullptr);
 
   double pipeline_seconds() const noexcept;
+  // The samples one invocation evaluates (EvaluatorOptions::samples_per_invocation, resolved).
+  std::uint32_t samples_per_invocation() const noexcept { return options_.samples_per_invocation; }
 
  private:
   friend class BatchPlan;

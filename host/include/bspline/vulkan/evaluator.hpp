@@ -145,6 +145,8 @@ class Evaluator {
                              std::optional<Extrapolation> mode = {}, Layout layout = Layout::packed);
 
   std::size_t chunk_samples() const noexcept { return chunk_samples_; }
+  // The samples one invocation evaluates (EvaluatorOptions::samples_per_invocation, resolved).
+  std::uint32_t samples_per_invocation() const noexcept { return options_.samples_per_invocation; }
   Precision precision() const noexcept { return precision_; }
   std::size_t dimension() const noexcept { return dimension_; }
   const EvaluatorStats& stats() const noexcept { return stats_; }
