@@ -62,9 +62,13 @@ Curve load_curve(uint index) {
   return c;
 }
 
-// The batch curve holding dispatch sample g: the last one whose sample_start <= g.
+// The batch curve holding dispatch sample g of this workgroup: the last one whose
+// sample_start <= g, between the workgroup's first curve and the next workgroup's (the host
+// lists them after the curves' rows).
 uint curve_of(uint g) {
-  uint lo = 0u, hi = job.curves;
+  const uint groups = job.curves * CURVE_INTS;
+  uint lo = curve_ints[groups + gl_WorkGroupID.x];
+  uint hi = min(curve_ints[groups + gl_WorkGroupID.x + 1u] + 1u, job.curves);
   while (hi - lo > 1u) {
     const uint mid = lo + (hi - lo) / 2u;
     if (curve_ints[mid * CURVE_INTS + 10u] <= g) {

@@ -192,6 +192,18 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
                     " bytes exceeds the device's maxStorageBufferRange of " +
                     std::to_string(context_->info().max_storage_buffer_range));
   }
+  // After the rows, each workgroup's first curve (and one past the last group): the shader
+  // bisects between its group's first curve and the next group's, not over the whole table.
+  const std::size_t per_group = static_cast<std::size_t>(options_.workgroup_size) * options_.samples_per_invocation;
+  const std::size_t groups = (samples + per_group - 1) / per_group;
+  std::size_t curve = 0;
+  for (std::size_t group = 0; group <= groups; ++group) {
+    const std::size_t first = std::min(group * per_group, samples);
+    while (curve + 1 < curves_.size() && ints[(curve + 1) * detail::curve_ints + detail::sample_start_field] <= first) {
+      ++curve;
+    }
+    ints.push_back(static_cast<std::uint32_t>(curve));
+  }
   plan.ints_ = Buffer(*context_, std::max<VkDeviceSize>(ints.size() * 4, 16), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
   std::copy(ints.begin(), ints.end(), static_cast<std::uint32_t*>(plan.ints_.mapped()));
   plan.reals_ = detail::upload(*context_, precision_, reals);
