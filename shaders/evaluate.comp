@@ -185,8 +185,7 @@ uint next_curve_start(uint index) {
 // What a span's samples share, cached: its knots lambda[k] = l_{j-n+1+k}, k = 0..2n-1
 // (lambda[n-1] is l_j), its n+1 coefficients of d components, and span_reciprocals():
 // inverse[p(p-1)/2 + r] = 1 / (l_{j+r+1} - l_{j+r+1-p}). Each invocation's own (private)
-// variables, shared by load_span and next_span without copies: passed as inout arrays, their
-// copies made the driver's compiler (lavapipe's NIR) several times slower for high degrees.
+// variables, which load_span fills and next_span shifts in place.
 REAL lambda[2 * MAX_DEGREE];
 REAL c[(MAX_DEGREE + 1) * MAX_DIMENSION];
 REAL inverse[RECIPROCALS > 0 ? RECIPROCALS : 1];
