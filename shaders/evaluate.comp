@@ -4,7 +4,8 @@
 // basis.hpp, with the same names and the same order of operations, so the CPU is this
 // shader's oracle. `precise` keeps the compiler from fusing multiply-adds the CPU does not fuse.
 // One curve comes from the push constants; a batch (BATCH = 1) from the curve table, each
-// invocation finding its first sample's curve by bisection over the curves' sample_start.
+// invocation finding its first sample's curve by bisection over the curves' sample_start
+// (each curve's samples begin a run: the samples between curves are gaps, skipped).
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 
@@ -177,10 +178,9 @@ REAL sample_position(Curve curve, uint g, out bool outside) {
   return x;
 }
 
-// The first sample of the batch curve after `index` (none: the largest uint).
-uint next_curve_start(uint index) {
-  return BATCH != 0 && index + 1u < job.curves ? curve_ints[(index + 1u) * CURVE_INTS + 10u] : 0xffffffffu;
-}
+// One past the batch curve's last sample (none for one curve: the largest uint). The host
+// starts each curve at a run's first sample, so the samples between two curves are gaps.
+uint curve_end(Curve curve) { return BATCH != 0 ? curve.sample_start + curve.total_lo : 0xffffffffu; }
 
 // What a span's samples share, cached: its knots lambda[k] = l_{j-n+1+k}, k = 0..2n-1
 // (lambda[n-1] is l_j), its n+1 coefficients of d components, and span_reciprocals():
@@ -246,7 +246,7 @@ void main() {
   if (first_sample >= job.count) return;
   uint curve_index = BATCH != 0 ? curve_of(first_sample) : 0u;
   Curve curve = load_curve(curve_index);
-  uint next_start = next_curve_start(curve_index);
+  uint next_start = curve_end(curve);  // where the batch's next curve (or a gap) begins
   const uint none = 0xffffffffu;
   uint cached_span = none;  // the span in the cache (lambda, c, inverse)
   // Loops, outermost first: one curve per pass (batches), one span search per pass, one span per
@@ -367,8 +367,9 @@ void main() {
     if (g >= job.count) return;
     while (g >= next_start) {
       curve = load_curve(++curve_index);
-      next_start = next_curve_start(curve_index);
+      next_start = curve_end(curve);
     }
+    if (g < curve.sample_start) return;  // a gap: the rest of this run is one
     cached_span = none;
   }
 }

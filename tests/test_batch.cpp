@@ -3,7 +3,9 @@
 // equals the one-curve fit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "bspline/batch.hpp"
@@ -112,6 +114,54 @@ TEST_F(VulkanBatch, OneDispatchEqualsEachCurveAlone) {
       }
       EXPECT_LE(worst, 1e-6) << "float32 batch vs float32 alone, order " << order;
     }
+  }
+}
+
+// Each curve's samples start a run of the shader's, so the dispatch holds gaps between curves
+// (and, where lanes interleave, between teams). Into a buffer filled with a sentinel, only the
+// curves' own samples change: the gaps write nothing, whether sparse (one run per lane) or
+// dense (interleaved lanes), and every sample equals the curve's alone.
+TEST_F(VulkanBatch, GapsBetweenCurvesWriteNothing) {
+  const Curves curves = mixed_curves(12);
+  const std::vector<Spline> splines = interpolate_all(curves.problems);
+  const Precision precision = context_->info().float64 ? Precision::f64 : Precision::f32;
+  const std::size_t real = precision == Precision::f64 ? 8 : 4;
+  Batch batch(*context_, splines, precision);
+  for (std::size_t scale : {1u, 40u}) {  // sparse, then dense enough for interleaved lanes
+    std::vector<CurveRequest> requests;
+    for (std::size_t i = 0; i < splines.size(); ++i) requests.push_back({i == 3 ? 0 : scale * (5 + 7 * i), {}, {}});
+    BatchPlan plan = batch.plan(requests, Layout::packed);
+    Buffer out(*context_, plan.placement().end + 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    auto* bytes = static_cast<unsigned char*>(out.mapped());
+    std::fill(bytes, bytes + plan.placement().end + 64, 0xA5);
+    batch.evaluate_into(plan, out.handle());
+    std::vector<bool> owned(plan.placement().end + 64, false);
+    for (std::size_t i = 0; i < splines.size(); ++i) {
+      const std::size_t d = splines[i].dimension();
+      Evaluator alone(*context_, splines[i], precision);
+      std::vector<double> expected;
+      alone.evaluate_uniform(
+          requests[i].count, splines[i].domain_begin(), splines[i].domain_end(), 0, {},
+          [&](std::size_t, std::span<const double> v) { expected.insert(expected.end(), v.begin(), v.end()); });
+      for (std::size_t k = 0; k < requests[i].count * d; ++k) {
+        const std::size_t at = plan.placement().positions[i] + k * real;
+        double got;
+        if (precision == Precision::f64) {
+          std::memcpy(&got, bytes + at, 8);
+        } else {
+          float f;
+          std::memcpy(&f, bytes + at, 4);
+          got = f;
+        }
+        ASSERT_EQ(got, expected[k]) << "scale " << scale << " curve " << i << " value " << k;
+        std::fill(owned.begin() + static_cast<std::ptrdiff_t>(at),
+                  owned.begin() + static_cast<std::ptrdiff_t>(at + real), true);
+      }
+    }
+    for (std::size_t at = 0; at < owned.size(); ++at) {
+      if (!owned[at]) ASSERT_EQ(bytes[at], 0xA5) << "scale " << scale << " byte " << at << " was written";
+    }
+    batch.forget(out.handle());
   }
 }
 

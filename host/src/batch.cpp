@@ -23,6 +23,10 @@ BatchPlan::BatchPlan(BatchPlan&& other) noexcept
       samples_(other.samples_),
       order_(other.order_),
       tangents_(other.tangents_),
+      extrapolation_(other.extrapolation_),
+      intervals_(other.intervals_),
+      lanes_(other.lanes_),
+      dispatch_samples_(other.dispatch_samples_),
       sets_(std::exchange(other.sets_, {})) {
   if (batch_ != nullptr) std::replace(batch_->plans_.begin(), batch_->plans_.end(), &other, this);
 }
@@ -118,8 +122,18 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
   std::vector<double> reals;
   ints.reserve(curves_.size() * detail::curve_ints);
   reals.reserve(curves_.size() * detail::curve_reals);
+  // Each curve's samples start a run of the shader's (a team's runs where lanes interleave), so
+  // that no run spans two curves: on lavapipe the lane that would change curves mid-run makes
+  // its whole SIMD vector wait for that curve's setup. The gaps are dispatched and skipped.
+  std::size_t all_samples = 0;
+  for (const CurveRequest& request : requests) all_samples += request.count;
+  for (const Curve& curve : curves_) plan.intervals_ += curve.intervals;
+  plan.lanes_ =
+      detail::interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size, all_samples, plan.intervals_);
+  const std::size_t align = static_cast<std::size_t>(options_.samples_per_invocation) * plan.lanes_;
   std::size_t samples = 0;
-  std::size_t elements = 0;  // the next free element of the output
+  std::size_t dispatched = 0;  // samples with the gaps
+  std::size_t elements = 0;    // the next free element of the output
   const std::size_t max_samples =
       std::min<std::size_t>(static_cast<std::size_t>(context_->info().max_workgroup_count_x) * options_.workgroup_size *
                                 options_.samples_per_invocation,
@@ -161,9 +175,9 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
     const auto shared = static_cast<std::int32_t>(job.extrapolation);
     if (i == 0) plan.extrapolation_ = shared;
     if (plan.extrapolation_ != shared) plan.extrapolation_ = -1;
-    plan.intervals_ += curve.intervals;
     job.stride = static_cast<std::uint32_t>(stride);
-    job.sample_start = static_cast<std::uint32_t>(samples);
+    if (request.count > 0) dispatched = (dispatched + align - 1) / align * align;
+    job.sample_start = static_cast<std::uint32_t>(dispatched);
     job.total_lo = static_cast<std::uint32_t>(request.count);
     plan.placement_.stride.push_back(stride * real_size_);
     plan.placement_.positions.push_back(elements * real_size_);
@@ -176,7 +190,8 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
       elements += block;
     }
     samples += request.count;
-    if (samples > max_samples || elements > std::numeric_limits<std::uint32_t>::max()) {
+    dispatched += request.count;
+    if (dispatched > max_samples || elements > std::numeric_limits<std::uint32_t>::max()) {
       throw parameter("the batch's " + std::to_string(samples) + "+ samples exceed one dispatch's " +
                       std::to_string(max_samples));
     }
@@ -186,6 +201,7 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
     reals.insert(reals.end(), real_row.begin(), real_row.end());
   }
   plan.samples_ = samples;
+  plan.dispatch_samples_ = dispatched;
   plan.placement_.end = elements * real_size_;
   if (plan.placement_.end > context_->info().max_storage_buffer_range) {
     throw parameter("the batch's output of " + std::to_string(plan.placement_.end) +
@@ -195,10 +211,10 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
   // After the rows, each workgroup's first curve (and one past the last group): the shader
   // bisects between its group's first curve and the next group's, not over the whole table.
   const std::size_t per_group = static_cast<std::size_t>(options_.workgroup_size) * options_.samples_per_invocation;
-  const std::size_t groups = (samples + per_group - 1) / per_group;
+  const std::size_t groups = (dispatched + per_group - 1) / per_group;
   std::size_t curve = 0;
   for (std::size_t group = 0; group <= groups; ++group) {
-    const std::size_t first = std::min(group * per_group, samples);
+    const std::size_t first = std::min(group * per_group, dispatched);
     while (curve + 1 < curves_.size() && ints[(curve + 1) * detail::curve_ints + detail::sample_start_field] <= first) {
       ++curve;
     }
@@ -241,24 +257,22 @@ void Batch::record(VkCommandBuffer command, BatchPlan& plan, VkBuffer buffer, Vk
     found = plan.sets_.emplace(key, set).first;
   }
   detail::JobConstants job;
-  job.count = static_cast<std::uint32_t>(plan.samples_);
+  job.count = static_cast<std::uint32_t>(plan.dispatch_samples_);
   job.curves = static_cast<std::uint32_t>(curves_.size());
   job.output_base = static_cast<std::uint32_t>((offset - base) / real_size_);
-  const detail::Specialization specialization{
-      one_degree_ ? max_degree_ : 0,
-      one_dimension_ ? static_cast<std::int32_t>(max_dimension_) : 0,
-      plan.order_,
-      static_cast<std::int32_t>(options_.workgroup_size),
-      static_cast<std::int32_t>(options_.samples_per_invocation),
-      max_degree_,
-      static_cast<std::int32_t>(max_dimension_),
-      1,
-      plan.tangents_ ? 1 : 0,
-      detail::interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size, plan.samples_,
-                                plan.intervals_),
-      0,
-      plan.extrapolation_,
-      detail::walk_knots(false, plan.samples_, plan.intervals_)};
+  const detail::Specialization specialization{one_degree_ ? max_degree_ : 0,
+                                              one_dimension_ ? static_cast<std::int32_t>(max_dimension_) : 0,
+                                              plan.order_,
+                                              static_cast<std::int32_t>(options_.workgroup_size),
+                                              static_cast<std::int32_t>(options_.samples_per_invocation),
+                                              max_degree_,
+                                              static_cast<std::int32_t>(max_dimension_),
+                                              1,
+                                              plan.tangents_ ? 1 : 0,
+                                              plan.lanes_,
+                                              0,
+                                              plan.extrapolation_,
+                                              detail::walk_knots(false, plan.samples_, plan.intervals_)};
   detail::record_barrier(context_->table(), command, barriers.before, true);
   kernel_->record_dispatch(command, specialization, found->second, job);
   detail::record_barrier(context_->table(), command, barriers.after, false);

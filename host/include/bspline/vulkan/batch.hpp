@@ -65,6 +65,8 @@ class BatchPlan {
   bool tangents_ = false;
   std::int32_t extrapolation_ = -1;  // every curve's mode where they share one, else -1
   std::size_t intervals_ = 0;        // of all curves
+  std::int32_t lanes_ = 1;           // the shader's LANES for this plan
+  std::size_t dispatch_samples_ = 0;  // samples_ with each curve's first sample aligned to a run
   std::map<std::tuple<VkBuffer, VkDeviceSize, VkDeviceSize>, VkDescriptorSet> sets_;
 };
 
