@@ -117,17 +117,22 @@ TEST_F(VulkanBatch, OneDispatchEqualsEachCurveAlone) {
   }
 }
 
-// Each curve's samples start a run of the shader's, so the dispatch holds gaps between curves
-// (and, where lanes interleave, between teams). Into a buffer filled with a sentinel, only the
-// curves' own samples change: the gaps write nothing, whether sparse (one run per lane) or
-// dense (interleaved lanes), and every sample equals the curve's alone.
+// A curve of at least 8 runs starts a run of the shader's, so the dispatch holds gaps between
+// curves (between teams where lanes interleave). Into a buffer filled with a sentinel, only the
+// curves' own samples change: the gaps write nothing, with one run per lane (a workgroup of 12
+// is no multiple of the subgroup; runs of 4) and with interleaved lanes (the defaults, dense
+// samples), and every sample equals the curve's alone.
 TEST_F(VulkanBatch, GapsBetweenCurvesWriteNothing) {
   const Curves curves = mixed_curves(12);
   const std::vector<Spline> splines = interpolate_all(curves.problems);
   const Precision precision = context_->info().float64 ? Precision::f64 : Precision::f32;
   const std::size_t real = precision == Precision::f64 ? 8 : 4;
-  Batch batch(*context_, splines, precision);
-  for (std::size_t scale : {1u, 40u}) {  // sparse, then dense enough for interleaved lanes
+  EvaluatorOptions short_runs;
+  short_runs.workgroup_size = 12;
+  short_runs.samples_per_invocation = 4;
+  for (const auto& [options, scale] :
+       {std::pair{short_runs, std::size_t{1}}, std::pair{EvaluatorOptions{}, std::size_t{40}}}) {
+    Batch batch(*context_, splines, precision, options);
     std::vector<CurveRequest> requests;
     for (std::size_t i = 0; i < splines.size(); ++i) requests.push_back({i == 3 ? 0 : scale * (5 + 7 * i), {}, {}});
     BatchPlan plan = batch.plan(requests, Layout::packed);

@@ -122,9 +122,10 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
   std::vector<double> reals;
   ints.reserve(curves_.size() * detail::curve_ints);
   reals.reserve(curves_.size() * detail::curve_reals);
-  // Each curve's samples start a run of the shader's (a team's runs where lanes interleave), so
-  // that no run spans two curves: on lavapipe the lane that would change curves mid-run makes
-  // its whole SIMD vector wait for that curve's setup. The gaps are dispatched and skipped.
+  // A curve of at least 8 runs starts a run of the shader's (a team's runs where lanes
+  // interleave), so that no run spans into it: on lavapipe the lane that would change curves
+  // mid-run makes its whole SIMD vector wait for that curve's setup. The gaps (under 1/8 of
+  // such a curve's samples) are dispatched and skipped; shorter curves are packed as they come.
   std::size_t all_samples = 0;
   for (const CurveRequest& request : requests) all_samples += request.count;
   for (const Curve& curve : curves_) plan.intervals_ += curve.intervals;
@@ -176,7 +177,7 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
     if (i == 0) plan.extrapolation_ = shared;
     if (plan.extrapolation_ != shared) plan.extrapolation_ = -1;
     job.stride = static_cast<std::uint32_t>(stride);
-    if (request.count > 0) dispatched = (dispatched + align - 1) / align * align;
+    if (request.count >= 8 * align) dispatched = (dispatched + align - 1) / align * align;
     job.sample_start = static_cast<std::uint32_t>(dispatched);
     job.total_lo = static_cast<std::uint32_t>(request.count);
     plan.placement_.stride.push_back(stride * real_size_);
@@ -192,7 +193,8 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
     samples += request.count;
     dispatched += request.count;
     if (dispatched > max_samples || elements > std::numeric_limits<std::uint32_t>::max()) {
-      throw parameter("the batch's " + std::to_string(samples) + "+ samples exceed one dispatch's " +
+      throw parameter("the batch's " + std::to_string(samples) + "+ samples (" + std::to_string(dispatched) +
+                      " with the curves aligned to the shader's runs) exceed one dispatch's " +
                       std::to_string(max_samples));
     }
     const auto row = detail::ints_row(job);
