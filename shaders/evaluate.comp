@@ -190,35 +190,42 @@ REAL lambda[2 * MAX_DEGREE];
 REAL c[(MAX_DEGREE + 1) * MAX_DIMENSION];
 REAL inverse[RECIPROCALS > 0 ? RECIPROCALS : 1];
 
+// What load_span and next_span read and compute, in one place so both give the same values:
+// knot k of span j's cache, where span j's coefficients start, and reciprocal (p, r) from the
+// cached knots.
+REAL span_knot(Curve curve, uint j, int n, int k) { return knots[curve.knot_base + j - uint(n) + 1u + uint(k)]; }
+uint span_coefficients(Curve curve, uint j, int n, int d) { return curve.coefficient_base + (j - uint(n)) * uint(d); }
+REAL span_reciprocal(int n, int p, int r) { return REAL(1) / (lambda[n + r] - lambda[n + r - p]); }
+
 // Fills the cache for span j of `curve` (degree n, dimension d).
 void load_span(Curve curve, uint j, int n, int d) {
   for (int k = 0; k < 2 * MAX_DEGREE; ++k) {
-    if (k < 2 * n) lambda[k] = knots[curve.knot_base + j - uint(n) + 1u + uint(k)];
+    if (k < 2 * n) lambda[k] = span_knot(curve, j, n, k);
   }
-  const uint c_base = curve.coefficient_base + (j - uint(n)) * uint(d);
+  const uint c_base = span_coefficients(curve, j, n, d);
   for (int k = 0; k < (MAX_DEGREE + 1) * MAX_DIMENSION; ++k) {
     if (k < (n + 1) * d) c[k] = coefficients[c_base + uint(k)];
   }
   for (int p = 1; p <= MAX_DEGREE; ++p) {
     for (int r = 0; r < MAX_DEGREE; ++r) {
-      if (p <= n && r < p) inverse[p * (p - 1) / 2 + r] = REAL(1) / (lambda[n + r] - lambda[n + r - p]);
+      if (p <= n && r < p) inverse[p * (p - 1) / 2 + r] = span_reciprocal(n, p, r);
     }
   }
 }
 
 // Turns span j - 1's cache into span j's: what the two share moves down one place,
-// and only one knot, d coefficients and one reciprocal per level are read or computed (the same
-// operands as load_span's, so the same values). Sorted samples take this step at every knot
+// and only one knot, d coefficients and one reciprocal per level are read or computed (by
+// load_span's functions, so the same values). Sorted samples take this step at every knot
 // they pass, load_span only after a search.
 void next_span(Curve curve, uint j, int n, int d) {
   for (int k = 0; k < 2 * MAX_DEGREE; ++k) {
     if (k < 2 * n - 1) {
       lambda[k] = lambda[k + 1];
     } else if (k == 2 * n - 1) {
-      lambda[k] = knots[curve.knot_base + j - uint(n) + 1u + uint(k)];
+      lambda[k] = span_knot(curve, j, n, k);
     }
   }
-  const uint c_base = curve.coefficient_base + (j - uint(n)) * uint(d);
+  const uint c_base = span_coefficients(curve, j, n, d);
   for (int k = 0; k < (MAX_DEGREE + 1) * MAX_DIMENSION; ++k) {
     if (k < n * d) {
       c[k] = c[k + d];
@@ -233,7 +240,7 @@ void next_span(Curve curve, uint j, int n, int d) {
       if (r < p - 1) {
         inverse[level + r] = inverse[level + r + 1];
       } else {
-        inverse[level + r] = REAL(1) / (lambda[n + r] - lambda[n + r - p]);
+        inverse[level + r] = span_reciprocal(n, p, r);
       }
     }
   }

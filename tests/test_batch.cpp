@@ -164,7 +164,9 @@ TEST_F(VulkanBatch, GapsBetweenCurvesWriteNothing) {
       }
     }
     for (std::size_t at = 0; at < owned.size(); ++at) {
-      if (!owned[at]) ASSERT_EQ(bytes[at], 0xA5) << "scale " << scale << " byte " << at << " was written";
+      if (!owned[at]) {
+        ASSERT_EQ(bytes[at], 0xA5) << "scale " << scale << " byte " << at << " was written";
+      }
     }
     batch.forget(out.handle());
   }
