@@ -36,6 +36,11 @@ layout(constant_id = 11) const int EXTRAPOLATION = -1;
 // leave it too, so sorted grids that skip a few knots (irregular knots) walk; the host sets 1
 // (search after one step) for explicit positions and sparse grids.
 layout(constant_id = 12) const int WALK = 1;
+// 1 where a job's sample indices may pass 2^32 - 1 (64-bit indices, as two uints); 0: they fit
+// in one uint, and each sample skips the high word's carry, conversion and comparison.
+layout(constant_id = 13) const int WIDE_INDEX = 1;
+// 0 where no curve is periodic: the seam's comparison (t_m takes t_0's value) is left out.
+layout(constant_id = 14) const int ANY_PERIODIC = 1;
 
 const int RECIPROCALS = MAX_DEGREE * (MAX_DEGREE + 1) / 2;
 
@@ -44,6 +49,7 @@ struct Curve {
   int degree, dimension;
   uint intervals, knot_base, coefficient_base, periodic, extrapolation, output_base, stride, tangent_base,
       sample_start, total_lo, total_hi;
+  uint last_lo, last_hi;  // the index of its last sample, which is range_b (none: all bits set)
 };
 
 Curve load_curve(uint index) {
@@ -51,15 +57,19 @@ Curve load_curve(uint index) {
   if (BATCH == 0) {
     c = Curve(job.range_a, job.range_b, job.step, job.domain_a, job.domain_b, int(job.degree), int(job.dimension),
               job.intervals, job.knot_base, job.coefficient_base, job.periodic, job.extrapolation, job.output_base,
-              job.stride, job.tangent_base, job.sample_start, job.total_lo, job.total_hi);
+              job.stride, job.tangent_base, job.sample_start, job.total_lo, job.total_hi, 0u, 0u);
   } else {
     const uint i = index * CURVE_INTS;
     const uint r = index * CURVE_REALS;
     c = Curve(curve_reals[r], curve_reals[r + 1u], curve_reals[r + 2u], curve_reals[r + 3u], curve_reals[r + 4u],
               int(curve_ints[i]), int(curve_ints[i + 1u]), curve_ints[i + 2u], curve_ints[i + 3u],
               curve_ints[i + 4u], curve_ints[i + 5u], curve_ints[i + 6u], curve_ints[i + 7u], curve_ints[i + 8u],
-              curve_ints[i + 9u], curve_ints[i + 10u], curve_ints[i + 11u], curve_ints[i + 12u]);
+              curve_ints[i + 9u], curve_ints[i + 10u], curve_ints[i + 11u], curve_ints[i + 12u], 0u, 0u);
   }
+  // numpy.linspace's rule: the last of several samples is range_b exactly.
+  const bool several = c.total_hi > 0u || c.total_lo > 1u;
+  c.last_lo = several ? c.total_lo - 1u : 0xffffffffu;
+  c.last_hi = several ? c.total_hi - (c.total_lo == 0u ? 1u : 0u) : 0xffffffffu;
   return c;
 }
 
@@ -149,13 +159,12 @@ REAL sample_position(Curve curve, uint g, out bool outside) {
     x = positions[g];
   } else {
     const uint lo = job.first_lo + local;
-    const uint hi = job.first_hi + (lo < local ? 1u : 0u);  // carry
-    const bool several = curve.total_hi > 0u || curve.total_lo > 1u;
-    if (several && lo == curve.total_lo - 1u && hi == curve.total_hi - (curve.total_lo == 0u ? 1u : 0u)) {
-      x = curve.range_b;
-    } else {
+    if (WIDE_INDEX != 0) {
+      const uint hi = job.first_hi + (lo < local ? 1u : 0u);  // carry
       const REAL index = REAL(hi) * REAL(4294967296.0) + REAL(lo);
-      x = index * curve.step + curve.range_a;
+      x = lo == curve.last_lo && hi == curve.last_hi ? curve.range_b : index * curve.step + curve.range_a;
+    } else {  // the same value: REAL(0) * 2^32 + REAL(lo) is REAL(lo)
+      x = lo == curve.last_lo ? curve.range_b : REAL(lo) * curve.step + curve.range_a;
     }
   }
   outside = false;
@@ -174,13 +183,18 @@ REAL sample_position(Curve curve, uint g, out bool outside) {
       if (x < a) x += period;
     }
   }
-  if (x == b && curve.periodic != 0u) x = a;  // exact periodicity at the seam
+  if (ANY_PERIODIC != 0 && x == b && curve.periodic != 0u) x = a;  // exact periodicity at the seam
   return x;
 }
 
 // One past the batch curve's last sample (none for one curve: the largest uint). The host
 // starts each curve at a run's first sample, so the samples between two curves are gaps.
 uint curve_end(Curve curve) { return BATCH != 0 ? curve.sample_start + curve.total_lo : 0xffffffffu; }
+
+// How many of an invocation's samples (from first_sample, LANES apart) lie before `end`, at most RUN.
+int samples_before(uint first_sample, uint end) {
+  return end <= first_sample ? 0 : int(min(uint(RUN), (end - first_sample + uint(LANES) - 1u) / uint(LANES)));
+}
 
 // What a span's samples share, cached: its knots lambda[k] = l_{j-n+1+k}, k = 0..2n-1
 // (lambda[n-1] is l_j), its n+1 coefficients of d components, and span_reciprocals():
@@ -254,6 +268,9 @@ void main() {
   uint curve_index = BATCH != 0 ? curve_of(first_sample) : 0u;
   Curve curve = load_curve(curve_index);
   uint next_start = curve_end(curve);  // where the batch's next curve (or a gap) begins
+  // This run's samples on this curve: the dispatch's, and the curve's in a batch (one comparison
+  // a sample instead of three).
+  int run_end = samples_before(first_sample, min(job.count, next_start));
   const uint none = 0xffffffffu;
   uint cached_span = none;  // the span in the cache (lambda, c, inverse)
   // Loops, outermost first: one curve per pass (batches), one span search per pass, one span per
@@ -274,10 +291,8 @@ void main() {
     const uint last_span = first_span + curve.intervals - 1u;
     // A batch's table is relative to the target's start, job.output_base.
     const uint batch_base = BATCH != 0 ? job.output_base : 0u;
-    while (s < RUN) {  // one search per pass
+    while (s < run_end) {  // one search per pass
       uint g = first_sample + uint(s * LANES);
-      if (g >= job.count) return;
-      if (BATCH != 0 && g >= next_start) break;  // the next curve
       bool outside;
       REAL x = sample_position(curve, g, outside);
 
@@ -353,7 +368,7 @@ void main() {
           // The next sample, while it lies in this span (or gets NaN) on the same curve.
           ++s;
           g = first_sample + uint(s * LANES);
-          run_done = s >= RUN || g >= job.count || (BATCH != 0 && g >= next_start);
+          run_done = s >= run_end;
           if (run_done) break;
           x = sample_position(curve, g, outside);
           if (!outside && !(x >= lambda[n - 1] && (x < lambda[n] || j == last_span))) break;
@@ -376,6 +391,7 @@ void main() {
       curve = load_curve(++curve_index);
       next_start = curve_end(curve);
     }
+    run_end = samples_before(first_sample, min(job.count, next_start));
     if (g < curve.sample_start) return;  // a gap: the rest of this run is one
     cached_span = none;
   }

@@ -207,6 +207,37 @@ TEST_F(Vulkan, UniformSamplesMatchTheCpuGrid) {
   }
 }
 
+// A job of more than 2^32 samples takes the shader's 64-bit sample indices (WIDE_INDEX; smaller
+// jobs, one uint): the samples on both sides of index 2^32, and the last one (b exactly),
+// against the CPU's grid. The others stream past unchecked (about 4.3e9 of them).
+TEST_F(Vulkan, SampleIndicesPastTwoToThe32MatchTheCpuGrid) {
+  const std::vector<double> t = oracle::irregular_t(30, 16);
+  const std::vector<double> p = oracle::random_values(30, 17);
+  const Spline spline = interpolate({t, p, 1}, 3, Boundary::natural());
+  const std::size_t count = (std::size_t{1} << 32) + 4097;
+  const double a = t.front();
+  const double b = t.back();
+  const double step = (b - a) / static_cast<double>(count - 1);
+  const std::size_t around = std::size_t{1} << 32;
+  auto checked = [&](std::size_t i) { return (i + 3000 >= around && i < around + 3000) || i + 1 == count; };
+  const Precision precision = context_->info().float64 ? Precision::f64 : Precision::f32;
+  Evaluator evaluator(*context_, spline, precision);
+  std::vector<double> x, gpu;
+  evaluator.evaluate_uniform(count, a, b, 0, {}, [&](std::size_t first, std::span<const double> values) {
+    const std::size_t end = first + values.size();
+    if (end + 3000 < around || (first >= around + 3000 && end < count)) return;  // nothing checked in it
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      if (!checked(first + k)) continue;
+      x.push_back(first + k + 1 == count ? b : static_cast<double>(first + k) * step + a);
+      gpu.push_back(values[k]);
+    }
+  });
+  ASSERT_EQ(x.size(), 6001u);
+  std::vector<double> cpu(x.size());
+  spline.evaluate(x, cpu);
+  EXPECT_LE(relative_difference(gpu, cpu, p), precision == Precision::f64 ? 1e-12 : 1e-5);
+}
+
 TEST_F(Vulkan, SmallChunksGiveIdenticalResults) {
   const std::vector<double> t = oracle::irregular_t(60, 8);
   const std::vector<double> p = oracle::random_values(60 * 3, 9);

@@ -60,6 +60,7 @@ Batch::Batch(const Context& context, std::span<const Spline> splines, Precision 
     one_dimension_ = one_dimension_ && spline.dimension() == splines.front().dimension();
     max_degree_ = std::max(max_degree_, spline.degree());
     max_dimension_ = std::max(max_dimension_, spline.dimension());
+    any_periodic_ = any_periodic_ || spline.periodic();
   }
   if (std::max(knots.size(), coefficients.size()) > std::numeric_limits<std::uint32_t>::max()) {
     throw parameter("the batch's knots and coefficients exceed 2^32 values");
@@ -274,7 +275,9 @@ void Batch::record(VkCommandBuffer command, BatchPlan& plan, VkBuffer buffer, Vk
                                               plan.lanes_,
                                               0,
                                               plan.extrapolation_,
-                                              detail::walk_knots(false, plan.samples_, plan.intervals_)};
+                                              detail::walk_knots(false, plan.samples_, plan.intervals_),
+                                              detail::wide_index(plan.dispatch_samples_),
+                                              any_periodic_ ? 1 : 0};
   detail::record_barrier(context_->table(), command, barriers.before, true);
   kernel_->record_dispatch(command, specialization, found->second, job);
   detail::record_barrier(context_->table(), command, barriers.after, false);

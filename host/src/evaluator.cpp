@@ -223,7 +223,8 @@ detail::Specialization Evaluator::specialization(const Job& job, bool tangents) 
           // Uniform grids, the dense jobs, get a pipeline per mode; explicit t reads the mode
           // (a pipeline per mode there would multiply the pipelines for little).
           job.explicit_positions ? -1 : static_cast<std::int32_t>(job.extrapolation),
-          detail::walk_knots(job.explicit_positions, job.total, intervals_)};
+          detail::walk_knots(job.explicit_positions, job.total, intervals_), detail::wide_index(job.total),
+          periodic_ ? 1 : 0};
 }
 
 void Evaluator::evaluate_uniform(std::size_t count, double a, double b, int order, std::optional<Extrapolation> mode,

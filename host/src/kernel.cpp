@@ -197,7 +197,7 @@ VkPipeline Kernel::pipeline(const Specialization& constants) {
       constants.degree,   constants.dimension,  constants.derivative,         constants.workgroup,
       constants.run,      constants.max_degree, constants.max_dimension,      constants.batch,
       constants.tangents, constants.lanes,      constants.explicit_positions, constants.extrapolation,
-      constants.walk};
+      constants.walk,     constants.wide_index, constants.any_periodic};
   constexpr std::uint32_t count = std::size(values);
   VkSpecializationMapEntry entries[count];
   for (std::uint32_t i = 0; i < count; ++i) entries[i] = {i, i * 4, 4};

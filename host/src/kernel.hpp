@@ -21,11 +21,12 @@
 
 namespace bspline::vulkan::detail {
 
-// The specialization constants of shaders/evaluate.comp (ids 0..12); write_only.comp reads
-// dimension and run.
+// The specialization constants of shaders/evaluate.comp (ids 0..14); write_only.comp reads
+// dimension, run and lanes.
 struct Specialization {
   std::int32_t degree = 0, dimension = 0, derivative = 0, workgroup = 64, run = 1, max_degree = 1, max_dimension = 1,
-               batch = 0, tangents = 0, lanes = 1, explicit_positions = 0, extrapolation = -1, walk = 1;
+               batch = 0, tangents = 0, lanes = 1, explicit_positions = 0, extrapolation = -1, walk = 1, wide_index = 1,
+               any_periodic = 1;
   auto operator<=>(const Specialization&) const = default;
 };
 
@@ -57,6 +58,10 @@ inline std::uint32_t samples_per_invocation(std::uint32_t requested, VkPhysicalD
 inline std::int32_t walk_knots(bool explicit_positions, std::size_t samples, std::size_t intervals) {
   return explicit_positions || samples * 4 < intervals ? 1 : 32;
 }
+
+// The shader's WIDE_INDEX: 1 where a job of `samples` has indices that do not fit in 32 bits
+// (below all bits set, the shader's "none").
+inline std::int32_t wide_index(std::size_t samples) { return samples > 0xffffffffu ? 1 : 0; }
 
 // The push constants (shaders/common.glsl, `Job`), as doubles; converted to the shader's
 // precision when pushed.

@@ -128,7 +128,7 @@ class Batch {
   std::vector<Curve> curves_;
   int max_degree_ = 1;
   std::size_t max_dimension_ = 1;
-  bool one_degree_ = true, one_dimension_ = true;
+  bool one_degree_ = true, one_dimension_ = true, any_periodic_ = false;
   Buffer knots_, coefficients_;
   std::unique_ptr<detail::Kernel> kernel_;
   std::vector<VkDescriptorSet> spare_sets_;
