@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "args.hpp"
 #include "bspline/batch.hpp"
 #include "bspline/interpolate.hpp"
 #include "bspline/vulkan/batch.hpp"
@@ -41,21 +42,25 @@ double best_seconds(int runs, F&& f) {
   return best;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
+  const char* program = "bench_batch";
+  const char* usage = "bench_batch [curves = 10000] [samples per curve = 1000] [--device SELECTOR]";
   std::size_t curves = 10000, per_curve = 1000;
   std::string device;
-  std::vector<std::string> positional;
+  int positional = 0;
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--device") == 0 && a + 1 < argc) {
       device = argv[++a];
+    } else if (argv[a][0] != '-' && positional == 0) {
+      curves = bench::count_argument(program, usage, "the curve count", argv[a], 1e7);
+      ++positional;
+    } else if (argv[a][0] != '-' && positional == 1) {
+      per_curve = bench::count_argument(program, usage, "the samples per curve", argv[a], 1e9);
+      ++positional;
     } else {
-      positional.emplace_back(argv[a]);
+      bench::usage_error(program, std::string("unexpected argument '") + argv[a] + "'", usage);
     }
   }
-  if (positional.size() > 0) curves = static_cast<std::size_t>(std::atof(positional[0].c_str()));
-  if (positional.size() > 1) per_curve = static_cast<std::size_t>(std::atof(positional[1].c_str()));
   constexpr std::size_t d = 3;
 
   // The batch's problems: 10..1000 points each, irregular t, random 3-D points.
@@ -151,4 +156,10 @@ int main(int argc, char** argv) {
       "batch pipeline %.1f ms\n",
       100 * batch_rate / equal_density_run, 100 * batch_rate / equal_density, batch.pipeline_seconds() * 1e3);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return bench::run_main("bench_batch", [&] { return run(argc, argv); });
 }

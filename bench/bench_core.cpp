@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
 #include "bspline/interpolate.hpp"
 
 namespace {
@@ -65,10 +66,20 @@ double peak_fit_memory_gib(std::size_t count) {
   return static_cast<double>(usage.ru_maxrss) / (1024.0 * 1024.0);  // ru_maxrss is in KiB
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const std::size_t m = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 1000000;
+int run(int argc, char** argv) {
+  const char* program = "bench_core";
+  const char* usage = "bench_core [m = 1e6] [--no-memory]";
+  std::size_t m = 1000000;
+  bool memory = true;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--no-memory") == 0) {
+      memory = false;
+    } else if (i == 1 && argv[i][0] != '-') {
+      m = bench::count_argument(program, usage, "m", argv[i], 1e9);
+    } else {
+      bench::usage_error(program, std::string("unexpected argument '") + argv[i] + "'", usage);
+    }
+  }
   const std::size_t sorted_count = 10 * m;
   const Data data = make_data(m + 1);
   const bspline::Points points{data.t, data.p, 1};
@@ -97,9 +108,15 @@ int main(int argc, char** argv) {
               sorted_count);
   std::printf("random eval    %10.4f s  %8.1f Msamples/s  (%zu samples)\n", unsorted, m / unsorted / 1e6, m);
   std::printf("checksum       %.17g %.17g\n", y[sorted_count / 3], z[m / 2]);
-  if (argc <= 2 || std::strcmp(argv[2], "--no-memory") != 0) {
+  if (memory) {
     std::printf("peak memory    %10.3f GiB  (fit of m = 1e7 scalar points, cubic, whole process)\n",
                 peak_fit_memory_gib(10000001));
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return bench::run_main("bench_core", [&] { return run(argc, argv); });
 }

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
 #include "bspline/interpolate.hpp"
 #include "bspline/vulkan/context.hpp"
 #include "bspline/vulkan/evaluator.hpp"
@@ -45,22 +46,27 @@ double stream(vulkan::Evaluator& evaluator, std::size_t count, double a, double 
   return static_cast<double>(count) / seconds_since(start);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
+  const char* program = "bench_vulkan";
+  const char* usage = "bench_vulkan [samples = 1e8] [--intervals m = 1e6] [--device SELECTOR] [--billion]";
   std::size_t samples = 100000000;
   std::string selector = "auto";
   bool billion = false;
   std::size_t m = 1000000;
+  bool have_samples = false;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--device") == 0 && i + 1 < argc) {
+    const bool has_value = i + 1 < argc;
+    if (std::strcmp(argv[i], "--device") == 0 && has_value) {
       selector = argv[++i];
-    } else if (std::strcmp(argv[i], "--intervals") == 0 && i + 1 < argc) {
-      m = std::max<std::size_t>(static_cast<std::size_t>(std::strtod(argv[++i], nullptr)), 1);
+    } else if (std::strcmp(argv[i], "--intervals") == 0 && has_value) {
+      m = bench::count_argument(program, usage, "--intervals", argv[++i], 1e9);
     } else if (std::strcmp(argv[i], "--billion") == 0) {
       billion = true;
+    } else if (argv[i][0] != '-' && !have_samples) {
+      samples = bench::count_argument(program, usage, "the sample count", argv[i]);
+      have_samples = true;
     } else {
-      samples = static_cast<std::size_t>(std::strtod(argv[i], nullptr));
+      bench::usage_error(program, std::string("unexpected argument '") + argv[i] + "'", usage);
     }
   }
   std::vector<double> t(m + 1), p(m + 1);
@@ -109,7 +115,7 @@ int main(int argc, char** argv) {
   {
     const std::size_t chunk = 1 << 16;
     std::vector<double> x(chunk), y(chunk);
-    const double step = (b - a) / static_cast<double>(samples - 1);
+    const double step = samples > 1 ? (b - a) / static_cast<double>(samples - 1) : 0.0;
     double rate = 0;
     for (int round = 0; round < 3; ++round) {  // the best of three, as above
       const auto start = Clock::now();
@@ -132,4 +138,10 @@ int main(int argc, char** argv) {
   }
   std::printf("checksum %.6g\n", checksum);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return bench::run_main("bench_vulkan", [&] { return run(argc, argv); });
 }
