@@ -1,8 +1,8 @@
 // The Vulkan evaluator's figures, all on one device in one run: uniform sampling of an
 // m = 1e6 natural cubic (the data of bench_core) in float32 and float64, beside the
 // write-only shader (the device's write bound) and the single-thread CPU path (each the best of
-// three, alternated); the pipeline creation time and the first-dispatch latency; and a
-// 1e9-sample float32 stream with its peak memory.
+// three, the CPU path's turns alternated with float32's); the pipeline creation time and the
+// first-dispatch latency; and a 1e9-sample float32 stream with its peak memory.
 // Usage: bench_vulkan [samples = 1e8] [--intervals m = 1e6] [--device SELECTOR] [--billion]
 #include <sys/resource.h>
 
@@ -89,6 +89,21 @@ int run(int argc, char** argv) {
       "job: %zu uniform samples of an m = %zu natural cubic, values back into host memory (as floats or doubles)\n",
       samples, m);
   double checksum = 0;
+  // One pass of the CPU path (one thread, the same samples), its rate.
+  auto cpu_pass = [&] {
+    const std::size_t chunk = 1 << 16;
+    std::vector<double> x(chunk), y(chunk);
+    const double step = samples > 1 ? (b - a) / static_cast<double>(samples - 1) : 0.0;
+    const auto start = Clock::now();
+    for (std::size_t first = 0; first < samples; first += chunk) {
+      const std::size_t n = std::min(chunk, samples - first);
+      for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<double>(first + i) * step + a;
+      spline.evaluate(std::span<const double>(x.data(), n), std::span<double>(y.data(), n));
+      checksum += y[n / 2];
+    }
+    return static_cast<double>(samples) / seconds_since(start);
+  };
+  double cpu_rate = 0;
   for (vulkan::Precision precision : {vulkan::Precision::f32, vulkan::Precision::f64}) {
     if (precision == vulkan::Precision::f64 && !info.float64) continue;
     const char* name = precision == vulkan::Precision::f32 ? "float32" : "float64";
@@ -101,34 +116,20 @@ int run(int argc, char** argv) {
     const double first = evaluator.stats().first_chunk_seconds;
     stream(writer, 1000, a, b, checksum);
     // The best of three alternations: the host throttles this kind of VM for seconds at a time.
+    // The CPU path takes its turns beside float32's, so the ratio of the two is not one side's
+    // fast phase against the other's slow one.
     double write_rate = 0, rate = 0;
     for (int round = 0; round < 3; ++round) {
       write_rate = std::max(write_rate, stream(writer, samples, a, b, checksum));
       rate = std::max(rate, stream(evaluator, samples, a, b, checksum));
+      if (precision == vulkan::Precision::f32) cpu_rate = std::max(cpu_rate, cpu_pass());
     }
     std::printf("%s  cubic %8.1f Msamples/s   write-only %8.1f Msamples/s   ratio %5.1f%%   "
                 "(pipeline %.1f ms, first dispatch of 1000 samples %.2f ms, %zu samples a chunk)\n",
                 name, rate / 1e6, write_rate / 1e6, 100 * rate / write_rate, pipeline * 1e3, (first - pipeline) * 1e3,
                 evaluator.chunk_samples());
   }
-  // The CPU path, one thread, same samples.
-  {
-    const std::size_t chunk = 1 << 16;
-    std::vector<double> x(chunk), y(chunk);
-    const double step = samples > 1 ? (b - a) / static_cast<double>(samples - 1) : 0.0;
-    double rate = 0;
-    for (int round = 0; round < 3; ++round) {  // the best of three, as above
-      const auto start = Clock::now();
-      for (std::size_t first = 0; first < samples; first += chunk) {
-        const std::size_t n = std::min(chunk, samples - first);
-        for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<double>(first + i) * step + a;
-        spline.evaluate(std::span<const double>(x.data(), n), std::span<double>(y.data(), n));
-        checksum += y[n / 2];
-      }
-      rate = std::max(rate, static_cast<double>(samples) / seconds_since(start));
-    }
-    std::printf("CPU     cubic %8.1f Msamples/s   (single thread, float64)\n", rate / 1e6);
-  }
+  std::printf("CPU     cubic %8.1f Msamples/s   (single thread, float64)\n", cpu_rate / 1e6);
   if (billion) {
     vulkan::Evaluator evaluator(context, spline, vulkan::Precision::f32);
     const std::size_t count = 1000000000;
