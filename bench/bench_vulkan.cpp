@@ -103,7 +103,7 @@ int run(int argc, char** argv) {
     }
     return static_cast<double>(samples) / seconds_since(start);
   };
-  double cpu_rate = 0;
+  double cpu_rate = 0, f32_rate = 0;
   for (vulkan::Precision precision : {vulkan::Precision::f32, vulkan::Precision::f64}) {
     if (precision == vulkan::Precision::f64 && !info.float64) continue;
     const char* name = precision == vulkan::Precision::f32 ? "float32" : "float64";
@@ -124,12 +124,14 @@ int run(int argc, char** argv) {
       rate = std::max(rate, stream(evaluator, samples, a, b, checksum));
       if (precision == vulkan::Precision::f32) cpu_rate = std::max(cpu_rate, cpu_pass());
     }
+    if (precision == vulkan::Precision::f32) f32_rate = rate;
     std::printf("%s  cubic %8.1f Msamples/s   write-only %8.1f Msamples/s   ratio %5.1f%%   "
                 "(pipeline %.1f ms, first dispatch of 1000 samples %.2f ms, %zu samples a chunk)\n",
                 name, rate / 1e6, write_rate / 1e6, 100 * rate / write_rate, pipeline * 1e3, (first - pipeline) * 1e3,
                 evaluator.chunk_samples());
   }
-  std::printf("CPU     cubic %8.1f Msamples/s   (single thread, float64)\n", cpu_rate / 1e6);
+  std::printf("CPU     cubic %8.1f Msamples/s   (single thread, float64)   float32 / CPU %.2fx\n", cpu_rate / 1e6,
+              f32_rate / cpu_rate);
   if (billion) {
     vulkan::Evaluator evaluator(context, spline, vulkan::Precision::f32);
     const std::size_t count = 1000000000;
