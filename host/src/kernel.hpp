@@ -59,8 +59,8 @@ inline std::int32_t walk_knots(bool explicit_positions, std::size_t samples, std
   return explicit_positions || samples * 4 < intervals ? 1 : 32;
 }
 
-// The shader's WIDE_INDEX: 1 where a job of `samples` has indices that do not fit in 32 bits
-// (below all bits set, the shader's "none").
+// The shader's WIDE_INDEX: 0 where every sample index of a job of `samples` fits in a uint
+// below 0xffffffff (all bits set being the shader's "none"), else 1.
 inline std::int32_t wide_index(std::size_t samples) { return samples > 0xffffffffu ? 1 : 0; }
 
 // The push constants (shaders/common.glsl, `Job`), as doubles; converted to the shader's
