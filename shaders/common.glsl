@@ -12,6 +12,16 @@
 
 layout(local_size_x_id = 3) in;  // the workgroup size is a specialization constant
 
+// This invocation's first dispatch sample where each takes `run` samples and `lanes`
+// neighbouring invocations (a team) interleave theirs: lane l takes samples l, l + lanes, ...
+// of the team's lanes * run consecutive ones. evaluate.comp and write_only.comp share it, so
+// the write bound writes from the same invocations to the same places.
+uint first_sample_of_invocation(int run, int lanes) {
+  const uint team = gl_LocalInvocationID.x / uint(lanes);
+  const uint lane = gl_LocalInvocationID.x % uint(lanes);
+  return (gl_WorkGroupID.x * gl_WorkGroupSize.x + team * uint(lanes)) * uint(run) + lane;
+}
+
 layout(std430, binding = 0) readonly buffer Knots { REAL knots[]; };
 layout(std430, binding = 1) readonly buffer Coefficients { REAL coefficients[]; };
 layout(std430, binding = 2) readonly buffer Positions { REAL positions[]; };
@@ -21,6 +31,7 @@ layout(std430, binding = 3) writeonly buffer Values { REAL values[]; };
 layout(std430, binding = 4) readonly buffer CurveInts { uint curve_ints[]; };
 layout(std430, binding = 5) readonly buffer CurveReals { REAL curve_reals[]; };
 const uint CURVE_INTS = 13u;
+const uint SAMPLE_START_FIELD = 10u;  // a row's sample_start, among its ints
 const uint CURVE_REALS = 5u;
 
 // Extrapolation modes, as bspline::Extrapolation (error is checked on the host).

@@ -82,7 +82,7 @@ uint curve_of(uint g) {
   uint hi = min(curve_ints[groups + gl_WorkGroupID.x + 1u] + 1u, job.curves);
   while (hi - lo > 1u) {
     const uint mid = lo + (hi - lo) / 2u;
-    if (curve_ints[mid * CURVE_INTS + 10u] <= g) {
+    if (curve_ints[mid * CURVE_INTS + SAMPLE_START_FIELD] <= g) {
       lo = mid;
     } else {
       hi = mid;
@@ -261,9 +261,7 @@ void next_span(Curve curve, uint j, int n, int d) {
 }
 
 void main() {
-  const uint team = gl_LocalInvocationID.x / uint(LANES);
-  const uint first_sample = (gl_WorkGroupID.x * gl_WorkGroupSize.x + team * uint(LANES)) * uint(RUN) +
-                            gl_LocalInvocationID.x % uint(LANES);
+  const uint first_sample = first_sample_of_invocation(RUN, LANES);
   if (first_sample >= job.count) return;
   uint curve_index = BATCH != 0 ? curve_of(first_sample) : 0u;
   Curve curve = load_curve(curve_index);

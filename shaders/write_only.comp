@@ -10,9 +10,7 @@ layout(constant_id = 4) const int RUN = 1;
 layout(constant_id = 9) const int LANES = 1;
 
 void main() {
-  const uint team = gl_LocalInvocationID.x / uint(LANES);
-  const uint first_sample = (gl_WorkGroupID.x * gl_WorkGroupSize.x + team * uint(LANES)) * uint(RUN) +
-                            gl_LocalInvocationID.x % uint(LANES);
+  const uint first_sample = first_sample_of_invocation(RUN, LANES);
   for (int s = 0; s < RUN; ++s) {
     const uint g = first_sample + uint(s * LANES);
     if (g >= job.count) return;

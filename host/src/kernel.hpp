@@ -75,7 +75,7 @@ struct JobConstants {
 // The batch table's rows (CURVE_INTS uints and CURVE_REALS reals per curve).
 constexpr std::size_t curve_ints = 13;
 constexpr std::size_t curve_reals = 5;
-constexpr std::size_t sample_start_field = 10;  // a row's sample_start, among its ints
+constexpr std::size_t sample_start_field = 10;  // a row's sample_start, among its ints (SAMPLE_START_FIELD)
 // One curve's row, from the fields of `job` (the same names as the push constants).
 std::array<std::uint32_t, curve_ints> ints_row(const JobConstants& job);
 std::array<double, curve_reals> reals_row(const JobConstants& job);
