@@ -1,9 +1,10 @@
 // The Vulkan evaluator's figures, all on one device in one run: uniform sampling of an
 // m = 1e6 natural cubic (the data of bench_core) in float32 and float64, beside the
 // write-only shader (the device's write bound) and the single-thread CPU path (each the best of
-// three, the CPU path's turns alternated with float32's); the pipeline creation time and the
-// first-dispatch latency; and a 1e9-sample float32 stream with its peak memory.
-// Usage: bench_vulkan [samples = 1e8] [--intervals m = 1e6] [--device SELECTOR] [--billion]
+// five rounds, the CPU path's turns alternated with float32's); the pipeline creation time and
+// the first-dispatch latency; and a 1e9-sample float32 stream with its peak memory.
+// Usage: bench_vulkan [samples = 1e8] [--intervals m = 1e6] [--rounds R = 5] [--device SELECTOR]
+//                     [--billion]
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -48,11 +49,13 @@ double stream(vulkan::Evaluator& evaluator, std::size_t count, double a, double 
 
 int run(int argc, char** argv) {
   const char* program = "bench_vulkan";
-  const char* usage = "bench_vulkan [samples = 1e8] [--intervals m = 1e6] [--device SELECTOR] [--billion]";
+  const char* usage =
+      "bench_vulkan [samples = 1e8] [--intervals m = 1e6] [--rounds R = 5] [--device SELECTOR] [--billion]";
   std::size_t samples = 100000000;
   std::string selector = "auto";
   bool billion = false;
   std::size_t m = 1000000;
+  std::size_t rounds = 5;
   bool have_samples = false;
   for (int i = 1; i < argc; ++i) {
     const bool has_value = i + 1 < argc;
@@ -60,6 +63,8 @@ int run(int argc, char** argv) {
       selector = argv[++i];
     } else if (std::strcmp(argv[i], "--intervals") == 0 && has_value) {
       m = bench::count_argument(program, usage, "--intervals", argv[++i], 1e9);
+    } else if (std::strcmp(argv[i], "--rounds") == 0 && has_value) {
+      rounds = bench::count_argument(program, usage, "--rounds", argv[++i], 100);
     } else if (std::strcmp(argv[i], "--billion") == 0) {
       billion = true;
     } else if (argv[i][0] != '-' && !have_samples) {
@@ -115,11 +120,11 @@ int run(int argc, char** argv) {
     const double pipeline = evaluator.stats().pipeline_seconds;
     const double first = evaluator.stats().first_chunk_seconds;
     stream(writer, 1000, a, b, checksum);
-    // The best of three alternations: the host throttles this kind of VM for seconds at a time.
-    // The CPU path takes its turns beside float32's, so the ratio of the two is not one side's
-    // fast phase against the other's slow one.
+    // The best of `rounds` alternations: the host throttles this kind of VM for seconds at a time
+    // (one core's rate varies 1.8x within a minute). The CPU path takes its turns beside
+    // float32's, so the ratio of the two is not one side's fast phase against the other's slow one.
     double write_rate = 0, rate = 0;
-    for (int round = 0; round < 3; ++round) {
+    for (std::size_t round = 0; round < rounds; ++round) {
       write_rate = std::max(write_rate, stream(writer, samples, a, b, checksum));
       rate = std::max(rate, stream(evaluator, samples, a, b, checksum));
       if (precision == vulkan::Precision::f32) cpu_rate = std::max(cpu_rate, cpu_pass());
