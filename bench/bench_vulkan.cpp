@@ -3,8 +3,8 @@
 // write-only shader (the device's write bound) and the single-thread CPU path (each the best of
 // five rounds, the CPU path's turns alternated with float32's); the pipeline creation time and
 // the first-dispatch latency; and a 1e9-sample float32 stream with its peak memory.
-// Usage: bench_vulkan [samples = 1e8] [--intervals m = 1e6] [--rounds R = 5] [--device SELECTOR]
-//                     [--billion]
+// Usage: bench_vulkan [samples = 1e8] [--intervals m = 1e6] [--rounds R = 5] [--chunk-bytes B]
+//                     [--device SELECTOR] [--billion]
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -50,12 +50,14 @@ double stream(vulkan::Evaluator& evaluator, std::size_t count, double a, double 
 int run(int argc, char** argv) {
   const char* program = "bench_vulkan";
   const char* usage =
-      "bench_vulkan [samples = 1e8] [--intervals m = 1e6] [--rounds R = 5] [--device SELECTOR] [--billion]";
+      "bench_vulkan [samples = 1e8] [--intervals m = 1e6] [--rounds R = 5] [--chunk-bytes B] [--device SELECTOR] "
+      "[--billion]";
   std::size_t samples = 100000000;
   std::string selector = "auto";
   bool billion = false;
   std::size_t m = 1000000;
   std::size_t rounds = 5;
+  std::size_t chunk_bytes = vulkan::EvaluatorOptions{}.chunk_bytes;
   bool have_samples = false;
   for (int i = 1; i < argc; ++i) {
     const bool has_value = i + 1 < argc;
@@ -65,6 +67,8 @@ int run(int argc, char** argv) {
       m = bench::count_argument(program, usage, "--intervals", argv[++i], 1e9);
     } else if (std::strcmp(argv[i], "--rounds") == 0 && has_value) {
       rounds = bench::count_argument(program, usage, "--rounds", argv[++i], 100);
+    } else if (std::strcmp(argv[i], "--chunk-bytes") == 0 && has_value) {
+      chunk_bytes = bench::count_argument(program, usage, "--chunk-bytes", argv[++i], 1e10);
     } else if (std::strcmp(argv[i], "--billion") == 0) {
       billion = true;
     } else if (argv[i][0] != '-' && !have_samples) {
@@ -112,10 +116,12 @@ int run(int argc, char** argv) {
   for (vulkan::Precision precision : {vulkan::Precision::f32, vulkan::Precision::f64}) {
     if (precision == vulkan::Precision::f64 && !info.float64) continue;
     const char* name = precision == vulkan::Precision::f32 ? "float32" : "float64";
-    vulkan::EvaluatorOptions write_options;
+    vulkan::EvaluatorOptions evaluator_options;
+    evaluator_options.chunk_bytes = chunk_bytes;
+    vulkan::EvaluatorOptions write_options = evaluator_options;
     write_options.kernel = vulkan::Kernel::write_only;
     vulkan::Evaluator writer(context, spline, precision, write_options);
-    vulkan::Evaluator evaluator(context, spline, precision);
+    vulkan::Evaluator evaluator(context, spline, precision, evaluator_options);
     stream(evaluator, 1000, a, b, checksum);  // pipeline creation and a first small dispatch
     const double pipeline = evaluator.stats().pipeline_seconds;
     const double first = evaluator.stats().first_chunk_seconds;

@@ -6,19 +6,26 @@ find_path(VOLK_SOURCE_DIR volk.c REQUIRED)   # Debian's libvulkan-volk-dev ships
 
 include(${PROJECT_SOURCE_DIR}/cmake/SpirvHeader.cmake)
 
-# Shaders -> SPIR-V headers in the build folder; one source per shader, precision by a define.
+# Shaders -> SPIR-V headers in the build folder; one source per shader, precision by a define,
+# and evaluate.comp's vec4 blocks (evaluate_blocks_*) by another.
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${generated})
 set(shader_headers "")
-foreach(shader evaluate write_only)
+foreach(variant evaluate evaluate_blocks write_only)
+  set(shader ${variant})
+  set(variant_defines "")
+  if(variant STREQUAL "evaluate_blocks")
+    set(shader evaluate)
+    set(variant_defines BSPLINE_VEC4_BLOCKS)
+  endif()
   foreach(precision f32 f64)
-    set(defines "")
+    set(defines ${variant_defines})
     if(precision STREQUAL "f64")
-      set(defines BSPLINE_FLOAT64)
+      list(APPEND defines BSPLINE_FLOAT64)
     endif()
-    bspline_spirv_header(OUTPUT ${generated}/${shader}_${precision}.h
-      SOURCE ${PROJECT_SOURCE_DIR}/shaders/${shader}.comp NAME ${shader}_${precision} DEFINES ${defines})
-    list(APPEND shader_headers ${generated}/${shader}_${precision}.h)
+    bspline_spirv_header(OUTPUT ${generated}/${variant}_${precision}.h
+      SOURCE ${PROJECT_SOURCE_DIR}/shaders/${shader}.comp NAME ${variant}_${precision} DEFINES ${defines})
+    list(APPEND shader_headers ${generated}/${variant}_${precision}.h)
   endforeach()
 endforeach()
 

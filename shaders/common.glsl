@@ -6,8 +6,10 @@
 
 #ifdef BSPLINE_FLOAT64
 #define REAL double
+#define REAL4 dvec4
 #else
 #define REAL float
+#define REAL4 vec4
 #endif
 
 layout(local_size_x_id = 3) in;  // the workgroup size is a specialization constant
@@ -26,6 +28,9 @@ layout(std430, binding = 0) readonly buffer Knots { REAL knots[]; };
 layout(std430, binding = 1) readonly buffer Coefficients { REAL coefficients[]; };
 layout(std430, binding = 2) readonly buffer Positions { REAL positions[]; };
 layout(std430, binding = 3) writeonly buffer Values { REAL values[]; };
+// The same buffer as blocks of four values (evaluate.comp's VEC4_BLOCKS): lavapipe stores a
+// vector's components in one pass over a SIMD vector's lanes, half the cost of four passes.
+layout(std430, binding = 3) writeonly buffer Values4 { REAL4 values4[]; };
 // Batches: per curve CURVE_INTS uints and CURVE_REALS reals (the same fields as the push
 // constants below, in the same order).
 layout(std430, binding = 4) readonly buffer CurveInts { uint curve_ints[]; };

@@ -41,6 +41,20 @@ layout(constant_id = 12) const int WALK = 1;
 layout(constant_id = 13) const int WIDE_INDEX = 1;
 // 0 where no curve is periodic: the seam's comparison (t_m takes t_0's value) is left out.
 layout(constant_id = 14) const int ANY_PERIODIC = 1;
+// VEC4_BLOCKS (the module built with BSPLINE_VEC4_BLOCKS): each lane takes BLOCK consecutive
+// samples of its team's window of BLOCK * LANES and stores them as one vector (values4), which
+// lavapipe writes in one pass over the lanes instead of BLOCK. A window whose samples lie in two
+// neighbouring spans is evaluated in one pass, each sample taking its span's cached data
+// (evaluate_block); other windows one sample at a time. The host picks this module for one
+// curve, d = 1, an increasing uniform grid inside the domain, and dense samples, on CPU
+// devices. A define, not a specialization constant: lavapipe spends about 35 ms of each
+// pipeline's creation on the block code even where a constant leaves it out.
+#ifdef BSPLINE_VEC4_BLOCKS
+const int VEC4_BLOCKS = 1;
+#else
+const int VEC4_BLOCKS = 0;
+#endif
+const int BLOCK = 4;
 
 const int RECIPROCALS = MAX_DEGREE * (MAX_DEGREE + 1) / 2;
 
@@ -191,25 +205,65 @@ REAL sample_position(Curve curve, uint g, out bool outside) {
 // starts each curve at a run's first sample, so the samples between two curves are gaps.
 uint curve_end(Curve curve) { return BATCH != 0 ? curve.sample_start + curve.total_lo : 0xffffffffu; }
 
-// How many of an invocation's samples (from first_sample, LANES apart) lie before `end`, at most RUN.
+// The dispatch sample that is an invocation's s-th (first_sample: its first, from
+// first_sample_of_invocation): LANES apart, or with VEC4_BLOCKS, BLOCK consecutive ones of each
+// window of BLOCK * LANES (lane l's from l * BLOCK).
+uint sample_of(uint first_sample, int s) {
+  if (VEC4_BLOCKS == 0) return first_sample + uint(s * LANES);
+  const uint lane = gl_LocalInvocationID.x % uint(LANES);
+  return first_sample + lane * uint(BLOCK - 1) + uint(s / BLOCK) * uint(BLOCK * LANES) + uint(s % BLOCK);
+}
+
+// How many of an invocation's samples (sample_of) lie before `end`, at most RUN.
 int samples_before(uint first_sample, uint end) {
-  return end <= first_sample ? 0 : int(min(uint(RUN), (end - first_sample + uint(LANES) - 1u) / uint(LANES)));
+  if (VEC4_BLOCKS == 0) {
+    return end <= first_sample ? 0 : int(min(uint(RUN), (end - first_sample + uint(LANES) - 1u) / uint(LANES)));
+  }
+  const uint lane = gl_LocalInvocationID.x % uint(LANES);
+  const uint team = first_sample - lane;
+  if (end <= team) return 0;
+  const uint window = uint(BLOCK * LANES);
+  const uint whole = (end - team) / window;
+  const int part = clamp(int((end - team) % window) - int(lane) * BLOCK, 0, BLOCK);
+  return whole >= uint(RUN / BLOCK) ? RUN : min(RUN, int(whole) * BLOCK + part);
 }
 
 // What a span's samples share, cached: its knots lambda[k] = l_{j-n+1+k}, k = 0..2n-1
 // (lambda[n-1] is l_j), its n+1 coefficients of d components, and span_reciprocals():
 // inverse[p(p-1)/2 + r] = 1 / (l_{j+r+1} - l_{j+r+1-p}). Each invocation's own (private)
 // variables, which load_span fills and next_span shifts in place.
-REAL lambda[2 * MAX_DEGREE];
-REAL c[(MAX_DEGREE + 1) * MAX_DIMENSION];
-REAL inverse[RECIPROCALS > 0 ? RECIPROCALS : 1];
+const int LAMBDAS = 2 * MAX_DEGREE;
+const int COEFFICIENTS = (MAX_DEGREE + 1) * MAX_DIMENSION;
+const int INVERSES = RECIPROCALS > 0 ? RECIPROCALS : 1;
+const int BASIS = MAX_DEGREE + 1;  // the nonzero basis functions at most
+REAL lambda[LAMBDAS];
+REAL c[COEFFICIENTS];
+REAL inverse[INVERSES];
+#ifdef BSPLINE_VEC4_BLOCKS
+// VEC4_BLOCKS: the same for the span after the cached one (j + 1).
+REAL lambda_next[LAMBDAS];
+REAL c_next[COEFFICIENTS];
+REAL inverse_next[INVERSES];
+#endif
 
 // What load_span and next_span read and compute, in one place so both give the same values:
 // knot k of span j's cache, where span j's coefficients start, and reciprocal (p, r) from the
 // cached knots.
 REAL span_knot(Curve curve, uint j, int n, int k) { return knots[curve.knot_base + j - uint(n) + 1u + uint(k)]; }
 uint span_coefficients(Curve curve, uint j, int n, int d) { return curve.coefficient_base + (j - uint(n)) * uint(d); }
-REAL span_reciprocal(int n, int p, int r) { return REAL(1) / (lambda[n + r] - lambda[n + r - p]); }
+// The cache of span j (next false) or of span j + 1 (next true, VEC4_BLOCKS).
+#ifdef BSPLINE_VEC4_BLOCKS
+REAL cached_knot(bool next, int k) { return next ? lambda_next[k] : lambda[k]; }
+REAL cached_coefficient(bool next, int k) { return next ? c_next[k] : c[k]; }
+REAL cached_inverse(bool next, int k) { return next ? inverse_next[k] : inverse[k]; }
+#else
+REAL cached_knot(bool next, int k) { return lambda[k]; }
+REAL cached_coefficient(bool next, int k) { return c[k]; }
+REAL cached_inverse(bool next, int k) { return inverse[k]; }
+#endif
+REAL span_reciprocal(bool next, int n, int p, int r) {
+  return REAL(1) / (cached_knot(next, n + r) - cached_knot(next, n + r - p));
+}
 
 // Fills the cache for span j of `curve` (degree n, dimension d).
 void load_span(Curve curve, uint j, int n, int d) {
@@ -222,7 +276,7 @@ void load_span(Curve curve, uint j, int n, int d) {
   }
   for (int p = 1; p <= MAX_DEGREE; ++p) {
     for (int r = 0; r < MAX_DEGREE; ++r) {
-      if (p <= n && r < p) inverse[p * (p - 1) / 2 + r] = span_reciprocal(n, p, r);
+      if (p <= n && r < p) inverse[p * (p - 1) / 2 + r] = span_reciprocal(false, n, p, r);
     }
   }
 }
@@ -254,21 +308,61 @@ void next_span(Curve curve, uint j, int n, int d) {
       if (r < p - 1) {
         inverse[level + r] = inverse[level + r + 1];
       } else {
-        inverse[level + r] = span_reciprocal(n, p, r);
+        inverse[level + r] = span_reciprocal(false, n, p, r);
       }
     }
   }
 }
 
-void main() {
-  const uint first_sample = first_sample_of_invocation(RUN, LANES);
+// basis_functions(): the triangle for x in the span of the cache `next` picks, value levels then
+// derivative levels. With TANGENTS the last level is run both ways: N the values, T the
+// first derivatives.
+void basis_functions(REAL x, int n, bool next, precise out REAL N[BASIS], precise out REAL T[BASIS]) {
+  N[0] = REAL(1);
+  const int value_levels = n - DERIVATIVE;
+  for (int p = 1; p <= MAX_DEGREE; ++p) {
+    if (p > n) continue;
+    const int level = p * (p - 1) / 2;
+    if (TANGENTS != 0 && p == n) {
+      precise REAL saved = REAL(0);
+      for (int r = 0; r < MAX_DEGREE; ++r) {
+        if (r >= p) continue;
+        precise REAL temp = REAL(p) * N[r] * cached_inverse(next, level + r);
+        T[r] = saved - temp;
+        saved = temp;
+      }
+      T[p] = saved;
+    }
+    precise REAL saved = REAL(0);
+    if (p <= value_levels) {
+      for (int r = 0; r < MAX_DEGREE; ++r) {
+        if (r >= p) continue;
+        precise REAL temp = N[r] * cached_inverse(next, level + r);
+        N[r] = saved + (cached_knot(next, n + r) - x) * temp;
+        saved = (x - cached_knot(next, n + r - p)) * temp;
+      }
+    } else {
+      for (int r = 0; r < MAX_DEGREE; ++r) {
+        if (r >= p) continue;
+        precise REAL temp = REAL(p) * N[r] * cached_inverse(next, level + r);
+        N[r] = saved - temp;
+        saved = temp;
+      }
+    }
+    N[p] = saved;
+  }
+}
+
+
+// Samples s_begin .. s_end - 1 of an invocation's RUN (sample_of), one at a time.
+void evaluate_run(uint first_sample, int s_begin, int s_end) {
   if (first_sample >= job.count) return;
   uint curve_index = BATCH != 0 ? curve_of(first_sample) : 0u;
   Curve curve = load_curve(curve_index);
   uint next_start = curve_end(curve);  // where the batch's next curve (or a gap) begins
   // This run's samples on this curve: the dispatch's, and the curve's in a batch (one comparison
   // a sample instead of three).
-  int run_end = samples_before(first_sample, min(job.count, next_start));
+  int run_end = min(s_end, samples_before(first_sample, min(job.count, next_start)));
   const uint none = 0xffffffffu;
   uint cached_span = none;  // the span in the cache (lambda, c, inverse)
   // Loops, outermost first: one curve per pass (batches), one span search per pass, one span per
@@ -280,7 +374,7 @@ void main() {
   // and skips what the curve does not need: unrolled, each array index is then a constant and
   // the arrays live in registers. lavapipe's compiler does not unroll a loop whose count is an
   // outer loop's variable, and its arrays then sit in memory, every access a gather.
-  int s = 0;
+  int s = s_begin;
   for (;;) {  // one curve per pass
     // Fixed by specialization where the pipeline has one degree and dimension: constant loops.
     const int n = DEGREE > 0 ? DEGREE : curve.degree;
@@ -290,7 +384,7 @@ void main() {
     // A batch's table is relative to the target's start, job.output_base.
     const uint batch_base = BATCH != 0 ? job.output_base : 0u;
     while (s < run_end) {  // one search per pass
-      uint g = first_sample + uint(s * LANES);
+      uint g = sample_of(first_sample, s);
       bool outside;
       REAL x = sample_position(curve, g, outside);
 
@@ -305,43 +399,9 @@ void main() {
       bool inside = true;  // x lies in span j (or gets NaN): the search's span holds it
       for (int walked = 0;;) {  // one span per pass
         for (; inside;) {  // one sample per pass, x in span j (or NaN)
-          // basis_functions(): the triangle, value levels then derivative levels. With TANGENTS the
-          // last level is run both ways: N the values, T the first derivatives.
-          precise REAL N[MAX_DEGREE + 1];
-          precise REAL T[MAX_DEGREE + 1];
-          N[0] = REAL(1);
-          const int value_levels = n - DERIVATIVE;
-          for (int p = 1; p <= MAX_DEGREE; ++p) {
-            if (p > n) continue;
-            const int level = p * (p - 1) / 2;
-            if (TANGENTS != 0 && p == n) {
-              precise REAL saved = REAL(0);
-              for (int r = 0; r < MAX_DEGREE; ++r) {
-                if (r >= p) continue;
-                precise REAL temp = REAL(p) * N[r] * inverse[level + r];
-                T[r] = saved - temp;
-                saved = temp;
-              }
-              T[p] = saved;
-            }
-            precise REAL saved = REAL(0);
-            if (p <= value_levels) {
-              for (int r = 0; r < MAX_DEGREE; ++r) {
-                if (r >= p) continue;
-                precise REAL temp = N[r] * inverse[level + r];
-                N[r] = saved + (lambda[n + r] - x) * temp;
-                saved = (x - lambda[n + r - p]) * temp;
-              }
-            } else {
-              for (int r = 0; r < MAX_DEGREE; ++r) {
-                if (r >= p) continue;
-                precise REAL temp = REAL(p) * N[r] * inverse[level + r];
-                N[r] = saved - temp;
-                saved = temp;
-              }
-            }
-            N[p] = saved;
-          }
+          REAL N[BASIS];
+          REAL T[BASIS];
+          basis_functions(x, n, false, N, T);
 
           // NaN outside (Extrapolation::nan), else zero above the degree, else the sum.
           const uint local = g - curve.sample_start;
@@ -365,7 +425,7 @@ void main() {
 
           // The next sample, while it lies in this span (or gets NaN) on the same curve.
           ++s;
-          g = first_sample + uint(s * LANES);
+          g = sample_of(first_sample, s);
           run_done = s >= run_end;
           if (run_done) break;
           x = sample_position(curve, g, outside);
@@ -383,14 +443,35 @@ void main() {
       if (run_done) break;
     }
     if (BATCH == 0 || s >= RUN) return;
-    const uint g = first_sample + uint(s * LANES);
+    const uint g = sample_of(first_sample, s);
     if (g >= job.count) return;
     while (g >= next_start) {
       curve = load_curve(++curve_index);
       next_start = curve_end(curve);
     }
-    run_end = samples_before(first_sample, min(job.count, next_start));
+    run_end = min(s_end, samples_before(first_sample, min(job.count, next_start)));
     if (g < curve.sample_start) return;  // a gap: the rest of this run is one
     cached_span = none;
   }
+}
+
+#ifdef BSPLINE_VEC4_BLOCKS
+#include "vec4_blocks.glsl"  // blocks_then_one_at_a_time()
+#endif
+
+void main() {
+  const uint first_sample = first_sample_of_invocation(RUN, LANES);
+#ifdef BSPLINE_VEC4_BLOCKS
+  // Whole windows in blocks; where they stop, one window (or the rest of the run, past the
+  // whole windows) one sample at a time. One call of each, so the module holds one copy of
+  // evaluate_run.
+  for (uint w = 0u;;) {
+    int s_begin, s_end;
+    blocks_then_one_at_a_time(first_sample, w, s_begin, s_end);
+    evaluate_run(first_sample, s_begin, s_end);
+    if (s_end >= RUN) return;
+  }
+#else
+  evaluate_run(first_sample, 0, RUN);
+#endif
 }

@@ -316,6 +316,49 @@ TEST_F(Vulkan, RunLengthsGiveIdenticalResults) {
   }
 }
 
+// One curve of dimension 1 on a dense uniform grid inside the domain takes vec4 blocks on CPU
+// devices (VEC4_BLOCKS in shaders/evaluate.comp): windows of 4 x lanes samples in one pass where
+// they lie in one span or two, one sample at a time where a short interval puts more knots in
+// them (the intervals here differ ninefold), and at the dispatch's end (the count leaves a part
+// of a window). Degrees 1, 2, 3 and 5, derivative orders 0, 1 and n, both precisions: the same bits as
+// one sample per invocation (which never takes blocks), and in float64 the CPU's values.
+TEST_F(Vulkan, Vec4BlocksGiveTheSameBitsAsOneSampleAtATime) {
+  const std::vector<double> t = oracle::irregular_t(60, 21);
+  const std::vector<double> p = oracle::random_values(60, 22);
+  const std::size_t count = 59 * 80 + 37;
+  const double a = t.front();
+  const double b = t.back();
+  std::vector<double> x(count);
+  for (std::size_t i = 0; i < count; ++i)
+    x[i] = static_cast<double>(i) * ((b - a) / static_cast<double>(count - 1)) + a;
+  x.back() = b;
+  for (int degree : {1, 2, 3, 5}) {
+    const Spline spline = interpolate({t, p, 1}, degree, clamped_for(degree, 1));
+    for (Precision precision : {Precision::f64, Precision::f32}) {
+      if (precision == Precision::f64 && !context_->info().float64) continue;
+      for (int order : {0, 1, degree}) {
+        auto run = [&](std::uint32_t samples_per_invocation) {
+          EvaluatorOptions options;
+          options.samples_per_invocation = samples_per_invocation;
+          Evaluator evaluator(*context_, spline, precision, options);
+          std::vector<double> out;
+          evaluator.evaluate_uniform(count, a, b, order, {}, [&](std::size_t, std::span<const double> v) {
+            out.insert(out.end(), v.begin(), v.end());
+          });
+          return out;
+        };
+        const std::vector<double> blocks = run(0);
+        EXPECT_EQ(blocks, run(1)) << "degree " << degree << ", order " << order;
+        if (precision == Precision::f64) {  // float32's error is the cross-check's, above: the same bits
+          std::vector<double> cpu(count);
+          spline.evaluate(x, cpu, order);
+          EXPECT_LE(relative_difference(blocks, cpu, p), 1e-12) << "degree " << degree << ", order " << order;
+        }
+      }
+    }
+  }
+}
+
 // The float sink gets the device's floats (f32) or the doubles rounded to float (f64): the
 // double sink's values, as floats.
 TEST_F(Vulkan, FloatSinkGetsTheValuesAsFloats) {

@@ -213,18 +213,35 @@ detail::JobConstants Evaluator::job_constants(const Job& job) const {
   return constants;
 }
 
-detail::Specialization Evaluator::specialization(const Job& job, bool tangents) const {
+detail::Specialization Evaluator::specialization(const Job& job, bool tangents, std::uint32_t output_base,
+                                                 std::uint32_t stride) const {
   const auto degree = static_cast<std::int32_t>(degree_);
   const auto dimension = static_cast<std::int32_t>(dimension_);
-  return {degree, dimension, job.order, static_cast<std::int32_t>(options_.workgroup_size),
-          static_cast<std::int32_t>(options_.samples_per_invocation), degree, dimension, 0, tangents ? 1 : 0,
-          detail::interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size, job.total, intervals_),
-          job.explicit_positions ? 1 : 0,
+  const auto run = static_cast<std::int32_t>(options_.samples_per_invocation);
+  const std::int32_t lanes =
+      detail::interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size, job.total, intervals_);
+  detail::BlockJob block;
+  block.cpu_device = context_->info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  block.tangents = tangents;
+  block.explicit_positions = job.explicit_positions;
+  block.dimension = dimension_;
+  block.stride = stride;
+  block.output_base = output_base;
+  block.samples = job.total;
+  block.intervals = intervals_;
+  block.lanes = lanes;
+  block.run = run;
+  block.range_a = job.range_a;
+  block.range_b = job.range_b;
+  block.domain_a = domain_a_;
+  block.domain_b = domain_b_;
+  return {degree, dimension, job.order, static_cast<std::int32_t>(options_.workgroup_size), run, degree, dimension, 0,
+          tangents ? 1 : 0, lanes, job.explicit_positions ? 1 : 0,
           // Uniform grids, the dense jobs, get a pipeline per mode; explicit t reads the mode
           // (a pipeline per mode there would multiply the pipelines for little).
           job.explicit_positions ? -1 : static_cast<std::int32_t>(job.extrapolation),
           detail::walk_knots(job.explicit_positions, job.total, intervals_), detail::wide_index(job.total),
-          periodic_ ? 1 : 0};
+          periodic_ ? 1 : 0, detail::vec4_blocks(block)};
 }
 
 void Evaluator::evaluate_uniform(std::size_t count, double a, double b, int order, std::optional<Extrapolation> mode,
@@ -320,7 +337,8 @@ Placement Evaluator::record(VkCommandBuffer command, const RecordTarget& target,
   constants.tangent_base = static_cast<std::uint32_t>((where.tangents - base) / real_size_);
   constants.count = static_cast<std::uint32_t>(count);
   detail::record_barrier(context_->table(), command, barriers.before, true);
-  kernel_->record_dispatch(command, specialization(job, target.tangents), found->second, constants);
+  kernel_->record_dispatch(command, specialization(job, target.tangents, constants.output_base, constants.stride),
+                           found->second, constants);
   detail::record_barrier(context_->table(), command, barriers.after, false);
   stats_.pipeline_seconds = kernel_->pipeline_seconds();
   return where;
@@ -419,7 +437,8 @@ void Evaluator::record_and_submit(Slot& slot, const Job& job, std::size_t first,
   constants.first_lo = static_cast<std::uint32_t>(first64);
   constants.first_hi = static_cast<std::uint32_t>(first64 >> 32);
   constants.explicit_positions = job.explicit_positions ? 1u : 0u;
-  kernel_->record_dispatch(command, specialization(job, false), slot.set, constants);
+  kernel_->record_dispatch(command, specialization(job, false, constants.output_base, constants.stride), slot.set,
+                           constants);
   VkMemoryBarrier after{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   after.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
   if (slot.staging.handle() != VK_NULL_HANDLE) {

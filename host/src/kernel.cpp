@@ -5,6 +5,8 @@
 #include <iterator>
 #include <utility>
 
+#include "evaluate_blocks_f32.h"
+#include "evaluate_blocks_f64.h"
 #include "evaluate_f32.h"
 #include "evaluate_f64.h"
 #include "write_only_f32.h"
@@ -136,6 +138,11 @@ Kernel::Kernel(const Context& context, Precision precision, vulkan::Kernel shade
     module_info.codeSize = code_size;
     module_info.pCode = code;
     check(vk.vkCreateShaderModule(device, &module_info, nullptr, &module_), "vkCreateShaderModule");
+    if (!write_only) {  // evaluate.comp with BSPLINE_VEC4_BLOCKS
+      module_info.codeSize = f64 ? sizeof evaluate_blocks_f64 : sizeof evaluate_blocks_f32;
+      module_info.pCode = f64 ? evaluate_blocks_f64 : evaluate_blocks_f32;
+      check(vk.vkCreateShaderModule(device, &module_info, nullptr, &blocks_module_), "vkCreateShaderModule");
+    }
 
     VkDescriptorSetLayoutBinding bindings[binding_count];
     for (std::uint32_t b = 0; b < binding_count; ++b) {
@@ -164,6 +171,7 @@ Kernel::Kernel(Kernel&& other) noexcept
     : context_(std::exchange(other.context_, nullptr)),
       precision_(other.precision_),
       module_(std::exchange(other.module_, VK_NULL_HANDLE)),
+      blocks_module_(std::exchange(other.blocks_module_, VK_NULL_HANDLE)),
       set_layout_(std::exchange(other.set_layout_, VK_NULL_HANDLE)),
       pipeline_layout_(std::exchange(other.pipeline_layout_, VK_NULL_HANDLE)),
       pools_(std::exchange(other.pools_, {})),
@@ -184,9 +192,11 @@ void Kernel::release() noexcept {
   if (pipeline_layout_ != VK_NULL_HANDLE) vk.vkDestroyPipelineLayout(device, pipeline_layout_, nullptr);
   if (set_layout_ != VK_NULL_HANDLE) vk.vkDestroyDescriptorSetLayout(device, set_layout_, nullptr);
   if (module_ != VK_NULL_HANDLE) vk.vkDestroyShaderModule(device, module_, nullptr);
+  if (blocks_module_ != VK_NULL_HANDLE) vk.vkDestroyShaderModule(device, blocks_module_, nullptr);
   pipeline_layout_ = VK_NULL_HANDLE;
   set_layout_ = VK_NULL_HANDLE;
   module_ = VK_NULL_HANDLE;
+  blocks_module_ = VK_NULL_HANDLE;
 }
 
 VkPipeline Kernel::pipeline(const Specialization& constants) {
@@ -205,7 +215,7 @@ VkPipeline Kernel::pipeline(const Specialization& constants) {
   VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
   info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
   info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  info.stage.module = module_;
+  info.stage.module = constants.vec4_blocks != 0 && blocks_module_ != VK_NULL_HANDLE ? blocks_module_ : module_;
   info.stage.pName = "main";
   info.stage.pSpecializationInfo = &specialization;
   info.layout = pipeline_layout_;

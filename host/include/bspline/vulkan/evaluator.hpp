@@ -169,7 +169,8 @@ class Evaluator {
   // make_job for evaluate_at, with its check of Extrapolation::error.
   Job explicit_job(std::span<const double> t, int order, std::optional<Extrapolation> mode) const;
   detail::JobConstants job_constants(const Job& job) const;
-  detail::Specialization specialization(const Job& job, bool tangents) const;
+  detail::Specialization specialization(const Job& job, bool tangents, std::uint32_t output_base,
+                                        std::uint32_t stride) const;
 
   const Context* context_;
   Precision precision_;

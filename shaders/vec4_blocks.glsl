@@ -1,0 +1,123 @@
+// evaluate.comp's VEC4_BLOCKS (the module built with BSPLINE_VEC4_BLOCKS): each lane of a team
+// takes BLOCK consecutive samples of a window of BLOCK * LANES and stores them as one vector.
+// Included by evaluate.comp after the functions it uses (the span search and cache, the basis
+// functions and evaluate_run); on its own it is no shader.
+#ifndef BSPLINE_VEC4_BLOCKS_GLSL
+#define BSPLINE_VEC4_BLOCKS_GLSL
+
+// The first sample of the invocation's team (first_sample: its own first, lane l's being the
+// team's + l), and how many whole windows of the team's run lie before the dispatch's end.
+uint team_of(uint first_sample) { return first_sample - gl_LocalInvocationID.x % uint(LANES); }
+uint whole_windows(uint team) {
+  return team >= job.count ? 0u : min(uint(RUN / BLOCK), (job.count - team) / uint(BLOCK * LANES));
+}
+
+// VEC4_BLOCKS: the _next cache becomes span j + 1's, for the span cache holding span j (and
+// keeping it): next_span steps the span cache on, and the two swap. Element by element, since
+// arrays sized by specialization constants cannot be assigned at once.
+void cache_next_span(Curve curve, uint j_next, int n) {
+  for (int k = 0; k < LAMBDAS; ++k) lambda_next[k] = lambda[k];
+  for (int k = 0; k < COEFFICIENTS; ++k) c_next[k] = c[k];
+  for (int k = 0; k < INVERSES; ++k) inverse_next[k] = inverse[k];
+  next_span(curve, j_next, n, 1);
+  for (int k = 0; k < LAMBDAS; ++k) {
+    const REAL kept = lambda_next[k];
+    lambda_next[k] = lambda[k];
+    lambda[k] = kept;
+  }
+  for (int k = 0; k < COEFFICIENTS; ++k) {
+    const REAL kept = c_next[k];
+    c_next[k] = c[k];
+    c[k] = kept;
+  }
+  for (int k = 0; k < INVERSES; ++k) {
+    const REAL kept = inverse_next[k];
+    inverse_next[k] = inverse[k];
+    inverse[k] = kept;
+  }
+}
+
+// VEC4_BLOCKS: the span cache steps on to span j + 1 (the _next cache's), and the _next cache
+// to j + 2.
+void step_both_caches(Curve curve, uint j_after, int n) {
+  for (int k = 0; k < LAMBDAS; ++k) lambda[k] = lambda_next[k];
+  for (int k = 0; k < COEFFICIENTS; ++k) c[k] = c_next[k];
+  for (int k = 0; k < INVERSES; ++k) inverse[k] = inverse_next[k];
+  cache_next_span(curve, j_after, n);
+}
+
+// VEC4_BLOCKS: this lane's BLOCK samples from `first`, each in span j (the cache) or j + 1
+// (the _next cache) as it lies, stored as one vector.
+void evaluate_block(Curve curve, uint first, int n) {
+  REAL v[BLOCK];
+  for (int i = 0; i < BLOCK; ++i) {
+    bool outside;
+    REAL x = sample_position(curve, first + uint(i), outside);
+    bool next = x >= lambda[n];  // past l_{j+1}
+    REAL N[BASIS];
+    REAL T[BASIS];
+    basis_functions(x, n, next, N, T);
+    precise REAL sum = REAL(0);
+    for (int r = 0; r <= MAX_DEGREE; ++r) {
+      if (r <= n) sum += cached_coefficient(next, r) * N[r];
+    }
+    v[i] = outside ? not_a_number() : (DERIVATIVE > n ? REAL(0) : sum);
+  }
+  values4[(curve.output_base + first - curve.sample_start) / uint(BLOCK)] = REAL4(v[0], v[1], v[2], v[3]);
+}
+
+// VEC4_BLOCKS: the run's windows of BLOCK * LANES consecutive samples from window `w`, while
+// a window's samples lie in one span or two neighbouring ones (one pass of evaluate_block
+// each); returns the first window it leaves to be taken one sample at a time (evaluate_run), or
+// the number of whole windows before the dispatch's end. The lanes of a team search from the
+// same sample and step over the same knots, so they agree on every branch here, and on lavapipe
+// no lane waits for another.
+uint evaluate_blocks(uint first_sample, uint w) {
+  const uint lane = gl_LocalInvocationID.x % uint(LANES);
+  const uint team = team_of(first_sample);
+  const uint window = uint(BLOCK * LANES);
+  const Curve curve = load_curve(0u);
+  const int n = DEGREE;
+  const uint first_span = uint(n);
+  const uint last_span = first_span + curve.intervals - 1u;
+  const uint windows = whole_windows(team);
+  if (w >= windows) return windows;
+  bool outside;
+  const REAL x_first = sample_position(curve, team + w * window, outside);
+  REAL x_last = sample_position(curve, team + w * window + window - 1u, outside);
+  const REAL guess = (x_first - curve.domain_a) * (REAL(curve.intervals) / (curve.domain_b - curve.domain_a));
+  uint j = find_span(x_first, guess > REAL(0) ? first_span + uint(min(guess, REAL(curve.intervals - 1u))) : first_span,
+                     curve.knot_base, first_span, last_span);
+  load_span(curve, j, n, 1);
+  if (j < last_span) cache_next_span(curve, j + 1u, n);
+  if (!(j < last_span && x_first >= lambda[n - 1] && x_first <= x_last && x_last < lambda_next[n])) return w;
+  for (;;) {  // one span per pass
+    for (;;) {  // one window per pass, its samples in span j or j + 1
+      evaluate_block(curve, team + w * window + lane * uint(BLOCK), n);
+      ++w;
+      if (w == windows) return w;
+      x_last = sample_position(curve, team + w * window + window - 1u, outside);
+      if (!(x_last >= lambda[n - 1] && x_last < lambda_next[n])) break;
+    }
+    // Window w ends past span j + 1: step on a span where it starts in span j + 1, else
+    // search again (in a call of its own, after window w one sample at a time).
+    const REAL x_start = sample_position(curve, team + w * window, outside);
+    if (!(j + 1u < last_span && x_start >= lambda_next[n - 1])) return w;
+    ++j;
+    step_both_caches(curve, j + 1u, n);
+    if (!(x_start <= x_last && x_last < lambda_next[n])) return w;
+  }
+  return w;
+}
+
+// Blocks from window w on (evaluate_blocks), then what main takes one sample at a time: samples
+// s_begin .. s_end - 1 of the run, the window where the blocks stopped, or all past the whole
+// windows. w moves past them.
+void blocks_then_one_at_a_time(uint first_sample, inout uint w, out int s_begin, out int s_end) {
+  const uint stop = evaluate_blocks(first_sample, w);
+  s_begin = int(stop) * BLOCK;
+  s_end = stop < whole_windows(team_of(first_sample)) ? s_begin + BLOCK : RUN;
+  w = stop + 1u;
+}
+
+#endif
