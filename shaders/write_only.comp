@@ -1,7 +1,8 @@
 #version 450
 // The device's write bound for the benchmark: as many values written as evaluate.comp writes,
 // to the same places from the same invocations (RUN samples each, LANES of them interleaved),
-// with no work to compute them.
+// with no work to compute them, one value a store. (evaluate.comp's vec4 blocks, on CPU
+// devices, store four of a lane's values at once: the README gives that bound too.)
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 
