@@ -345,6 +345,8 @@ TEST_F(Vulkan, Vec4BlocksGiveTheSameBitsAsOneSampleAtATime) {
           evaluator.evaluate_uniform(count, a, b, order, {}, [&](std::size_t, std::span<const double> v) {
             out.insert(out.end(), v.begin(), v.end());
           });
+          // lavapipe, a CPU device: blocks at the default run, never at one sample a run.
+          EXPECT_EQ(evaluator.stats().vec4_blocks, samples_per_invocation == 0);
           return out;
         };
         const std::vector<double> blocks = run(0);

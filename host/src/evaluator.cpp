@@ -337,8 +337,10 @@ Placement Evaluator::record(VkCommandBuffer command, const RecordTarget& target,
   constants.tangent_base = static_cast<std::uint32_t>((where.tangents - base) / real_size_);
   constants.count = static_cast<std::uint32_t>(count);
   detail::record_barrier(context_->table(), command, barriers.before, true);
-  kernel_->record_dispatch(command, specialization(job, target.tangents, constants.output_base, constants.stride),
-                           found->second, constants);
+  const detail::Specialization constants_of_job =
+      specialization(job, target.tangents, constants.output_base, constants.stride);
+  stats_.vec4_blocks = constants_of_job.vec4_blocks != 0;
+  kernel_->record_dispatch(command, constants_of_job, found->second, constants);
   detail::record_barrier(context_->table(), command, barriers.after, false);
   stats_.pipeline_seconds = kernel_->pipeline_seconds();
   return where;
@@ -437,8 +439,9 @@ void Evaluator::record_and_submit(Slot& slot, const Job& job, std::size_t first,
   constants.first_lo = static_cast<std::uint32_t>(first64);
   constants.first_hi = static_cast<std::uint32_t>(first64 >> 32);
   constants.explicit_positions = job.explicit_positions ? 1u : 0u;
-  kernel_->record_dispatch(command, specialization(job, false, constants.output_base, constants.stride), slot.set,
-                           constants);
+  const detail::Specialization constants_of_job = specialization(job, false, constants.output_base, constants.stride);
+  stats_.vec4_blocks = constants_of_job.vec4_blocks != 0;
+  kernel_->record_dispatch(command, constants_of_job, slot.set, constants);
   VkMemoryBarrier after{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   after.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
   if (slot.staging.handle() != VK_NULL_HANDLE) {

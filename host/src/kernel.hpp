@@ -63,22 +63,22 @@ inline std::int32_t walk_knots(bool explicit_positions, std::size_t samples, std
 // below 0xffffffff (all bits set being the shader's "none"), else 1.
 inline std::int32_t wide_index(std::size_t samples) { return samples > 0xffffffffu ? 1 : 0; }
 
-// evaluate.comp's VEC4_BLOCKS module: 1 where each lane may take 4 consecutive samples and store them as
-// one vector, which halves lavapipe's cost of storing. Only for what evaluate_blocks handles:
-// one curve (no batch) of dimension 1 with no tangents, an increasing uniform grid inside the
-// domain, values packed from an element index that is a multiple of 4, interleaved lanes and
-// runs of whole blocks; and only on CPU devices, where lanes are a SIMD vector's (a GPU's
-// subgroup stores neighbouring values in one transaction already), and only for dense jobs
-// (at least 2 windows of 4 x lanes samples per knot interval), where a window seldom holds a
-// knot.
+// Whether a job takes evaluate.comp's VEC4_BLOCKS module (1), where each lane takes 4
+// consecutive samples and stores them as one vector, which halves lavapipe's cost of storing.
+// Only for what evaluate_blocks handles: one curve of dimension 1 with no tangents, an
+// increasing uniform grid inside the domain, values packed from an element index that is a
+// multiple of 4, interleaved lanes and runs of whole blocks; only on CPU devices, where lanes
+// are a SIMD vector's (a GPU's subgroup stores neighbouring values in one transaction already);
+// and only for dense jobs (at least 2 windows of 4 x lanes samples per knot interval), where a
+// window seldom holds two knots.
 struct BlockJob {
-  bool cpu_device = false, batch = false, tangents = false, explicit_positions = false;
+  bool cpu_device = false, tangents = false, explicit_positions = false;
   std::size_t dimension = 0, stride = 0, output_base = 0, samples = 0, intervals = 0;
   std::int32_t lanes = 1, run = 1;
   double range_a = 0, range_b = 0, domain_a = 0, domain_b = 0;
 };
 inline std::int32_t vec4_blocks(const BlockJob& job) {
-  const bool shape = !job.batch && !job.tangents && !job.explicit_positions && job.dimension == 1 && job.stride == 1 &&
+  const bool shape = !job.tangents && !job.explicit_positions && job.dimension == 1 && job.stride == 1 &&
                      job.output_base % 4 == 0 && job.lanes > 1 && job.run % 4 == 0;
   const bool grid = job.range_a < job.range_b && job.range_a >= job.domain_a && job.range_b <= job.domain_b;
   const bool dense = job.samples >= 8 * static_cast<std::size_t>(job.lanes) * job.intervals;

@@ -53,6 +53,7 @@ struct EvaluatorStats {
   double first_chunk_seconds = 0;  // from the last job's start to its first chunk delivered
   std::size_t chunks = 0;          // in the last job
   std::size_t memory_retries = 0;  // chunk sizes halved because the device ran out of memory
+  bool vec4_blocks = false;        // the last job stored vec4 blocks (dense d = 1 on CPU devices)
 };
 
 // How samples lie in a device buffer written by record() (and by Batch):
