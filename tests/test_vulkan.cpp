@@ -361,6 +361,37 @@ TEST_F(Vulkan, Vec4BlocksGiveTheSameBitsAsOneSampleAtATime) {
   }
 }
 
+// record() into a renderer's buffer takes vec4 blocks too where the offset is a multiple of 4
+// values: the streamed job's bits, and nothing written before the offset or past the end.
+TEST_F(Vulkan, Vec4BlocksIntoADeviceBufferAtAnOffset) {
+  const std::vector<double> t = oracle::irregular_t(20, 23);
+  const std::vector<double> p = oracle::random_values(20, 24);
+  const Spline spline = interpolate({t, p, 1}, 3, Boundary::natural());
+  const std::size_t count = 19 * 100 + 13;
+  const VkDeviceSize offset = 256;  // a multiple of every device's minStorageBufferOffsetAlignment
+  for (Precision precision : {Precision::f64, Precision::f32}) {
+    if (precision == Precision::f64 && !context_->info().float64) continue;
+    const std::size_t real = precision == Precision::f64 ? 8 : 4;
+    Evaluator evaluator(*context_, spline, precision);
+    Buffer buffer(*context_, offset + count * real + 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    auto* bytes = static_cast<unsigned char*>(buffer.mapped());
+    std::memset(bytes, 0xff, offset + count * real + 64);
+    evaluator.evaluate_uniform_into(buffer.handle(), offset, count, t.front(), t.back(), 0);
+    EXPECT_TRUE(evaluator.stats().vec4_blocks);
+    std::vector<double> streamed;
+    evaluator.evaluate_uniform(count, t.front(), t.back(), 0, {}, [&](std::size_t, std::span<const double> values) {
+      streamed.insert(streamed.end(), values.begin(), values.end());
+    });
+    for (std::size_t i = 0; i < count; ++i) {
+      const double value = precision == Precision::f64 ? reinterpret_cast<const double*>(bytes + offset)[i]
+                                                       : reinterpret_cast<const float*>(bytes + offset)[i];
+      ASSERT_EQ(value, streamed[i]) << i;
+    }
+    EXPECT_EQ(bytes[offset - 1], 0xff);             // nothing before the offset
+    EXPECT_EQ(bytes[offset + count * real], 0xff);  // nor past the end
+  }
+}
+
 // The float sink gets the device's floats (f32) or the doubles rounded to float (f64): the
 // double sink's values, as floats.
 TEST_F(Vulkan, FloatSinkGetsTheValuesAsFloats) {
