@@ -6,6 +6,8 @@
 // One curve comes from the push constants; a batch (BATCH = 1) from the curve table, each
 // invocation finding its first sample's curve by bisection over the curves' sample_start
 // (each curve's samples begin a run: the samples between curves are gaps, skipped).
+// Built with BSPLINE_VEC4_BLOCKS (vec4_blocks.glsl), dense single curves of d = 1 store each
+// lane's four consecutive samples as one vector.
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 
