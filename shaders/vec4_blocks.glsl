@@ -12,13 +12,22 @@ uint whole_windows(uint team) {
   return team >= job.count ? 0u : min(uint(RUN / BLOCK), (job.count - team) / uint(BLOCK * LANES));
 }
 
-// VEC4_BLOCKS: the _next cache becomes span j + 1's, for the span cache holding span j (and
-// keeping it): next_span steps the span cache on, and the two swap. Element by element, since
-// arrays sized by specialization constants cannot be assigned at once.
-void cache_next_span(Curve curve, uint j_next, int n) {
+// The _next cache as a copy of the span cache (span j), or the span cache as a copy of _next.
+// Element by element: arrays sized by specialization constants cannot be assigned at once.
+void copy_cache_to_next() {
   for (int k = 0; k < LAMBDAS; ++k) lambda_next[k] = lambda[k];
   for (int k = 0; k < COEFFICIENTS; ++k) c_next[k] = c[k];
   for (int k = 0; k < INVERSES; ++k) inverse_next[k] = inverse[k];
+}
+void copy_next_to_cache() {
+  for (int k = 0; k < LAMBDAS; ++k) lambda[k] = lambda_next[k];
+  for (int k = 0; k < COEFFICIENTS; ++k) c[k] = c_next[k];
+  for (int k = 0; k < INVERSES; ++k) inverse[k] = inverse_next[k];
+}
+
+// With both caches holding the same span, the _next cache becomes span `j_next` (the one after):
+// next_span steps the span cache on, and the two swap.
+void step_next_cache(Curve curve, uint j_next, int n) {
   next_span(curve, j_next, n, 1);
   for (int k = 0; k < LAMBDAS; ++k) {
     const REAL kept = lambda_next[k];
@@ -35,15 +44,6 @@ void cache_next_span(Curve curve, uint j_next, int n) {
     inverse_next[k] = inverse[k];
     inverse[k] = kept;
   }
-}
-
-// VEC4_BLOCKS: the span cache steps on to span j + 1 (the _next cache's), and the _next cache
-// to j + 2.
-void step_both_caches(Curve curve, uint j_after, int n) {
-  for (int k = 0; k < LAMBDAS; ++k) lambda[k] = lambda_next[k];
-  for (int k = 0; k < COEFFICIENTS; ++k) c[k] = c_next[k];
-  for (int k = 0; k < INVERSES; ++k) inverse[k] = inverse_next[k];
-  cache_next_span(curve, j_after, n);
 }
 
 // VEC4_BLOCKS: this lane's BLOCK samples from `first`, each in span j (the cache) or j + 1
@@ -89,7 +89,10 @@ uint evaluate_blocks(uint first_sample, uint w) {
   uint j = find_span(x_first, guess > REAL(0) ? first_span + uint(min(guess, REAL(curve.intervals - 1u))) : first_span,
                      curve.knot_base, first_span, last_span);
   load_span(curve, j, n, 1);
-  if (j < last_span) cache_next_span(curve, j + 1u, n);
+  if (j < last_span) {  // _next: span j + 1
+    copy_cache_to_next();
+    step_next_cache(curve, j + 1u, n);
+  }
   if (!(j < last_span && x_first >= lambda[n - 1] && x_first <= x_last && x_last < lambda_next[n])) return w;
   for (;;) {  // one span per pass
     for (;;) {  // one window per pass, its samples in span j or j + 1
@@ -103,8 +106,9 @@ uint evaluate_blocks(uint first_sample, uint w) {
     // search again (in a call of its own, after window w one sample at a time).
     const REAL x_start = sample_position(curve, team + w * window, outside);
     if (!(j + 1u < last_span && x_start >= lambda_next[n - 1])) return w;
-    ++j;
-    step_both_caches(curve, j + 1u, n);
+    ++j;  // the span cache takes _next's span, and _next the one after
+    copy_next_to_cache();
+    step_next_cache(curve, j + 1u, n);
     if (!(x_start <= x_last && x_last < lambda_next[n])) return w;
   }
   return w;

@@ -220,21 +220,20 @@ detail::Specialization Evaluator::specialization(const Job& job, bool tangents, 
   const auto run = static_cast<std::int32_t>(options_.samples_per_invocation);
   const std::int32_t lanes =
       detail::interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size, job.total, intervals_);
-  detail::BlockJob block;
-  block.cpu_device = context_->info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
-  block.tangents = tangents;
-  block.explicit_positions = job.explicit_positions;
-  block.dimension = dimension_;
-  block.stride = stride;
-  block.output_base = output_base;
-  block.samples = job.total;
-  block.intervals = intervals_;
-  block.lanes = lanes;
-  block.run = run;
-  block.range_a = job.range_a;
-  block.range_b = job.range_b;
-  block.domain_a = domain_a_;
-  block.domain_b = domain_b_;
+  const detail::BlockJob block{.cpu_device = context_->info().type == VK_PHYSICAL_DEVICE_TYPE_CPU,
+                               .tangents = tangents,
+                               .explicit_positions = job.explicit_positions,
+                               .dimension = dimension_,
+                               .stride = stride,
+                               .output_base = output_base,
+                               .samples = job.total,
+                               .intervals = intervals_,
+                               .lanes = lanes,
+                               .run = run,
+                               .range_a = job.range_a,
+                               .range_b = job.range_b,
+                               .domain_a = domain_a_,
+                               .domain_b = domain_b_};
   return {degree, dimension, job.order, static_cast<std::int32_t>(options_.workgroup_size), run, degree, dimension, 0,
           tangents ? 1 : 0, lanes, job.explicit_positions ? 1 : 0,
           // Uniform grids, the dense jobs, get a pipeline per mode; explicit t reads the mode
