@@ -3,7 +3,8 @@ project(bspline VERSION 0.1.0 DESCRIPTION "Interpolating B-splines: CPU solve, V
 
 option(BSPLINE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BSPLINE_BUILD_BENCH "Build the benchmark programs" ON)
-option(BSPLINE_BUILD_CLI "Build the bspline command-line tool" ON)
+option(BSPLINE_BUILD_VULKAN "Build bspline::vulkan, the Vulkan evaluator" ON)
+option(BSPLINE_BUILD_CLI "Build the bspline command-line tool (needs the Vulkan layer, CLI11, nlohmann-json, libpng)" ON)
 option(BSPLINE_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(BSPLINE_FUZZ "Build the fuzz targets with libFuzzer (clang; implies the sanitizers)" OFF)
 
@@ -31,17 +32,22 @@ if(BSPLINE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for the fuzzer; main() from the targets
 endif()
 
-# One place for the warning flags every target of the project builds with.
+if(BSPLINE_BUILD_CLI AND NOT BSPLINE_BUILD_VULKAN)
+  message(STATUS "BSPLINE_BUILD_VULKAN is OFF: the command-line tool, its tests and the benchmarks are skipped")
+  set(BSPLINE_BUILD_CLI OFF)
+endif()
+
+# One place for the warning flags every target of the project builds with (never exported).
 add_library(bspline_warnings INTERFACE)
 target_compile_options(bspline_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast>)
-add_library(bspline::warnings ALIAS bspline_warnings)
 
 add_subdirectory(core)
-if(BSPLINE_BUILD_CLI)
-  add_subdirectory(host)
+if(BSPLINE_BUILD_VULKAN)
+  add_subdirectory(host)  # and host/cli with BSPLINE_BUILD_CLI
 endif()
-if(BSPLINE_BUILD_TESTS)
+# The suite covers the library and the tool together.
+if(BSPLINE_BUILD_TESTS AND BSPLINE_BUILD_CLI)
   enable_testing()
   add_subdirectory(tests)
 endif()
@@ -49,13 +55,12 @@ if((BSPLINE_BUILD_TESTS OR BSPLINE_FUZZ) AND BSPLINE_BUILD_CLI)
   enable_testing()
   add_subdirectory(tests/fuzz)
 endif()
-if(BSPLINE_BUILD_BENCH)
+if(BSPLINE_BUILD_BENCH AND BSPLINE_BUILD_CLI)
   add_subdirectory(bench)
 endif()
 
 # find_package(bspline) support: bspline::core (and, with the Vulkan layer, bspline::vulkan).
 include(CMakePackageConfigHelpers)
-install(TARGETS bspline_warnings EXPORT bspline-targets)
 install(EXPORT bspline-targets NAMESPACE bspline:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bspline)
 configure_package_config_file(cmake/bsplineConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/bsplineConfig.cmake

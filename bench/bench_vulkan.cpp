@@ -20,6 +20,7 @@
 #include "bspline/interpolate.hpp"
 #include "bspline/vulkan/context.hpp"
 #include "bspline/vulkan/evaluator.hpp"
+#include "bspline/vulkan/testing.hpp"
 
 namespace {
 
@@ -118,9 +119,8 @@ int run(int argc, char** argv) {
     const char* name = precision == vulkan::Precision::f32 ? "float32" : "float64";
     vulkan::EvaluatorOptions evaluator_options;
     evaluator_options.chunk_bytes = chunk_bytes;
-    vulkan::EvaluatorOptions write_options = evaluator_options;
-    write_options.kernel = vulkan::Kernel::write_only;
-    vulkan::Evaluator writer(context, spline, precision, write_options);
+    vulkan::Evaluator writer =
+        vulkan::testing::make_evaluator(context, spline, precision, evaluator_options, {.write_only = true});
     vulkan::Evaluator evaluator(context, spline, precision, evaluator_options);
     stream(evaluator, 1000, a, b, checksum);  // pipeline creation and a first small dispatch
     const double pipeline = evaluator.stats().pipeline_seconds;

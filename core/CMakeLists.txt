@@ -4,6 +4,7 @@ add_library(bspline_core
   src/batch.cpp
   src/banded.cpp
   src/boundary.cpp
+  src/collocation.cpp
   src/cyclic.cpp
   src/error.cpp
   src/interpolate.cpp
@@ -19,7 +20,7 @@ target_include_directories(bspline_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(bspline_core PUBLIC cxx_std_20)
 find_package(Threads REQUIRED)  # interpolate_all() solves a batch on several threads
-target_link_libraries(bspline_core PUBLIC Threads::Threads PRIVATE $<BUILD_INTERFACE:bspline::warnings>)
+target_link_libraries(bspline_core PUBLIC Threads::Threads PRIVATE $<BUILD_INTERFACE:bspline_warnings>)
 # GCC contracts a * b + c into one FMA in C++ by default, where the processor has one (the AVX2
 # and AVX-512 clones do): that rounds differently, so a result would depend on the processor.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

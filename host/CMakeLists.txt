@@ -1,6 +1,5 @@
-# bspline::vulkan (the Vulkan evaluator) and the `bspline` command-line tool.
-find_package(CLI11 CONFIG REQUIRED)          # argument parsing, subcommands, --help
-find_package(nlohmann_json CONFIG REQUIRED)  # reading spline JSON files with located errors
+# bspline::vulkan, the Vulkan evaluator (the `bspline` tool is in cli/). Needs only Vulkan's
+# headers, volk's source and glslang; the loader is opened at run time.
 find_path(VULKAN_INCLUDE_DIR vulkan/vulkan.h REQUIRED)
 find_path(VOLK_SOURCE_DIR volk.c REQUIRED)   # Debian's libvulkan-volk-dev ships volk.h and volk.c
 
@@ -43,15 +42,20 @@ target_compile_definitions(bspline_volk PRIVATE VK_NO_PROTOTYPES)
 add_library(bspline_vulkan_objects OBJECT
   src/batch.cpp
   src/buffer.cpp
+  src/chunk_stream.cpp
   src/context.cpp
+  src/curve_job.cpp
+  src/dispatcher.cpp
   src/evaluator.cpp
   src/kernel.cpp
   ${shader_headers})
+# shaders/interface.h is the one source of what host and shader agree on; testing/ holds the
+# tests' knobs (not installed).
 target_include_directories(bspline_vulkan_objects
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PRIVATE ${generated} ${VOLK_SOURCE_DIR})
+  PRIVATE ${generated} ${VOLK_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders ${CMAKE_CURRENT_SOURCE_DIR}/testing)
 target_compile_definitions(bspline_vulkan_objects PRIVATE VK_NO_PROTOTYPES)
-target_link_libraries(bspline_vulkan_objects PUBLIC bspline::core PRIVATE bspline::warnings)
+target_link_libraries(bspline_vulkan_objects PUBLIC bspline::core PRIVATE bspline_warnings)
 # Vulkan structs are written {sType} and zero the rest, on purpose.
 target_compile_options(bspline_vulkan_objects PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-missing-field-initializers>)
 
@@ -71,40 +75,14 @@ target_include_directories(bspline_vulkan
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(bspline_vulkan PUBLIC bspline::core ${CMAKE_DL_LIBS})
 
-# The PNG plot's graphics shaders.
-foreach(stage vert frag)
-  bspline_spirv_header(OUTPUT ${generated}/plot_${stage}.h SOURCE ${PROJECT_SOURCE_DIR}/shaders/plot.${stage}
-    NAME plot_${stage})
-endforeach()
-# The plot's renderer reaches Vulkan through a volk of its own (the library's is private to
-# it): the CLI is a host that owns its device and lends it to the evaluator.
-add_library(bspline_cli_volk OBJECT ${VOLK_SOURCE_DIR}/volk.c)
-target_include_directories(bspline_cli_volk PRIVATE ${VOLK_SOURCE_DIR} ${VULKAN_INCLUDE_DIR})
-target_compile_definitions(bspline_cli_volk PRIVATE VK_NO_PROTOTYPES)
-find_package(PNG REQUIRED)  # libpng writes the PNG plot
-
-# The CLI's logic as a library, so tests can call the readers and writers directly.
-add_library(bspline_cli_lib STATIC
-  cli/commands.cpp
-  cli/demo.cpp
-  cli/devices.cpp
-  cli/io.cpp
-  cli/npy.cpp
-  cli/output.cpp
-  cli/plot.cpp
-  cli/plot_png.cpp
-  cli/spline_json.cpp
-  ${generated}/plot_vert.h
-  ${generated}/plot_frag.h
-  $<TARGET_OBJECTS:bspline_cli_volk>)
-set_source_files_properties(cli/plot_png.cpp PROPERTIES COMPILE_DEFINITIONS VK_NO_PROTOTYPES
-  COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-missing-field-initializers>)
-target_include_directories(bspline_cli_lib PUBLIC cli PRIVATE ${generated} ${VOLK_SOURCE_DIR})
-target_link_libraries(bspline_cli_lib PUBLIC bspline::core bspline::vulkan
-  PRIVATE nlohmann_json::nlohmann_json PNG::PNG ${CMAKE_DL_LIBS} bspline::warnings)
-
-add_executable(bspline cli/main.cpp)
-target_link_libraries(bspline PRIVATE bspline_cli_lib CLI11::CLI11 bspline::warnings)
-install(TARGETS bspline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS bspline_vulkan EXPORT bspline-targets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/bspline DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# The tests' and benchmarks' knobs (host/testing), which the installed library also holds.
+add_library(bspline_vulkan_testing INTERFACE)
+target_include_directories(bspline_vulkan_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/testing)
+target_link_libraries(bspline_vulkan_testing INTERFACE bspline_vulkan)
+
+if(BSPLINE_BUILD_CLI)
+  add_subdirectory(cli)
+endif()

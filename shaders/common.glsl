@@ -1,8 +1,10 @@
 // What the compute shaders share: the precision switch, the buffers and the push constants.
-// The host mirrors the push constants in host/src/kernel.hpp (struct PushConstants) and the
-// batch table in host/src/kernel.hpp (CurveInts, CurveReals).
+// Their layout and constants come from shaders/interface.h, which the host includes too
+// (host/src/curve_record.hpp).
 #ifndef BSPLINE_COMMON_GLSL
 #define BSPLINE_COMMON_GLSL
+
+#include "interface.h"
 
 #ifdef BSPLINE_FLOAT64
 #define REAL double
@@ -12,7 +14,7 @@
 #define REAL4 vec4
 #endif
 
-layout(local_size_x_id = 3) in;  // the workgroup size is a specialization constant
+layout(local_size_x_id = BSPLINE_SPEC_WORKGROUP) in;  // the workgroup size is a specialization constant
 
 // This invocation's first dispatch sample where each takes `run` samples and `lanes`
 // neighbouring invocations (a team) interleave theirs: lane l takes samples l, l + lanes, ...
@@ -24,54 +26,33 @@ uint first_sample_of_invocation(int run, int lanes) {
   return (gl_WorkGroupID.x * gl_WorkGroupSize.x + team * uint(lanes)) * uint(run) + lane;
 }
 
-layout(std430, binding = 0) readonly buffer Knots { REAL knots[]; };
-layout(std430, binding = 1) readonly buffer Coefficients { REAL coefficients[]; };
-layout(std430, binding = 2) readonly buffer Positions { REAL positions[]; };
-layout(std430, binding = 3) writeonly buffer Values { REAL values[]; };
+layout(std430, binding = BSPLINE_BINDING_KNOTS) readonly buffer Knots { REAL knots[]; };
+layout(std430, binding = BSPLINE_BINDING_COEFFICIENTS) readonly buffer Coefficients { REAL coefficients[]; };
+layout(std430, binding = BSPLINE_BINDING_POSITIONS) readonly buffer Positions { REAL positions[]; };
+layout(std430, binding = BSPLINE_BINDING_VALUES) writeonly buffer Values { REAL values[]; };
 // The same buffer as blocks of four values (evaluate.comp's VEC4_BLOCKS): lavapipe stores a
 // vector's components in one pass over a SIMD vector's lanes, half the cost of four passes.
-layout(std430, binding = 3) writeonly buffer Values4 { REAL4 values4[]; };
-// Batches: per curve CURVE_INTS uints and CURVE_REALS reals (the same fields as the push
-// constants below, in the same order).
-layout(std430, binding = 4) readonly buffer CurveInts { uint curve_ints[]; };
-layout(std430, binding = 5) readonly buffer CurveReals { REAL curve_reals[]; };
-const uint CURVE_INTS = 13u;
-const uint SAMPLE_START_FIELD = 10u;  // a row's sample_start, among its ints
-const uint CURVE_REALS = 5u;
+layout(std430, binding = BSPLINE_BINDING_VALUES) writeonly buffer Values4 { REAL4 values4[]; };
 
-// Extrapolation modes, as bspline::Extrapolation (error is checked on the host).
-const uint EXTEND = 0u;
-const uint CLAMP = 1u;
-const uint NAN_OUTSIDE = 2u;
-const uint PERIODIC = 4u;
+// One curve's record (shaders/interface.h): a single curve's in the push constants, a batch's
+// in its table, and each workgroup's first curve in group_first_curve (one entry more than
+// there are groups).
+struct CurveRecord {
+  BSPLINE_CURVE_FIELDS(REAL, uint)
+};
+layout(std430, binding = BSPLINE_BINDING_CURVES) readonly buffer Curves { CurveRecord curves[]; };
+layout(std430, binding = BSPLINE_BINDING_GROUP_CURVES) readonly buffer GroupCurves { uint group_first_curve[]; };
 
 layout(push_constant) uniform Job {
-  // One curve (ignored by batches, which read the same fields from their table):
-  REAL range_a;       // uniform samples: t = index * step + range_a, the last one range_b
-  REAL range_b;
-  REAL step;
-  REAL domain_a;      // [t_0, t_m]
-  REAL domain_b;
-  uint degree;
-  uint dimension;
-  uint intervals;     // m
-  uint knot_base;     // where its knots and coefficients start in the shared buffers
-  uint coefficient_base;
-  uint periodic;      // 1: a periodic spline (t_m takes the value at t_0)
-  uint extrapolation;
-  uint output_base;   // element index of its first value in values[]
-  uint stride;        // elements from one sample's values to the next
-  uint tangent_base;  // element index of its first tangent (when TANGENTS)
-  uint sample_start;  // its first sample among this dispatch's
-  uint total_lo;      // samples in its whole job (64 bits)
-  uint total_hi;
-  // The dispatch:
-  uint count;         // samples in this dispatch (all curves)
-  uint first_lo;      // index of the dispatch's first sample in the whole job (64 bits)
-  uint first_hi;
-  uint explicit_positions;  // 1: t from positions[] (read as evaluate.comp's EXPLICIT specialization)
-  uint curves;        // batches: curves in the table
+  CurveRecord curve;  // one curve (batches read their table instead)
+  BSPLINE_DISPATCH_FIELDS(uint)
 }
 job;
+
+// Extrapolation modes, as bspline::Extrapolation.
+const uint EXTEND = BSPLINE_MODE_EXTEND;
+const uint CLAMP = BSPLINE_MODE_CLAMP;
+const uint NAN_OUTSIDE = BSPLINE_MODE_NAN;
+const uint PERIODIC = BSPLINE_MODE_PERIODIC;
 
 #endif

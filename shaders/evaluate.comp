@@ -12,37 +12,37 @@
 #include "common.glsl"
 
 // 0 for DEGREE or DIMENSION: each curve's own (batches that mix them), up to the MAX_ bounds.
-layout(constant_id = 0) const int DEGREE = 3;
-layout(constant_id = 1) const int DIMENSION = 1;
-layout(constant_id = 2) const int DERIVATIVE = 0;
+layout(constant_id = BSPLINE_SPEC_DEGREE) const int DEGREE = 3;
+layout(constant_id = BSPLINE_SPEC_DIMENSION) const int DIMENSION = 1;
+layout(constant_id = BSPLINE_SPEC_DERIVATIVE) const int DERIVATIVE = 0;
 // Consecutive samples per invocation (the host sets 512 on CPU devices, 32 on GPUs): like the
 // CPU loop, a run reuses its span's knots and reciprocals and steps to the next span, which on
 // SIMD-on-CPU devices (lavapipe) saves most of the gathers.
-layout(constant_id = 4) const int RUN = 1;
-layout(constant_id = 5) const int MAX_DEGREE = 3;
-layout(constant_id = 6) const int MAX_DIMENSION = 1;
-layout(constant_id = 7) const int BATCH = 0;
-layout(constant_id = 8) const int TANGENTS = 0;  // 1: also f' (DERIVATIVE = 0), at tangent_base
+layout(constant_id = BSPLINE_SPEC_RUN) const int RUN = 1;
+layout(constant_id = BSPLINE_SPEC_MAX_DEGREE) const int MAX_DEGREE = 3;
+layout(constant_id = BSPLINE_SPEC_MAX_DIMENSION) const int MAX_DIMENSION = 1;
+layout(constant_id = BSPLINE_SPEC_BATCH) const int BATCH = 0;
+layout(constant_id = BSPLINE_SPEC_TANGENTS) const int TANGENTS = 0;  // 1: also f' (DERIVATIVE = 0), at tangent_base
 // Invocations that interleave their runs: lane l of a team of LANES takes samples l, l + LANES,
 // ... of the team's LANES * RUN consecutive ones. With LANES the device's SIMD width (its
 // subgroup size), the lanes of one SIMD vector evaluate neighbouring samples, which share a
 // span and leave it together. 1: each invocation takes RUN consecutive samples.
-layout(constant_id = 9) const int LANES = 1;
-layout(constant_id = 10) const int EXPLICIT = 0;  // 1: t from positions[], 0: the uniform grid
+layout(constant_id = BSPLINE_SPEC_LANES) const int LANES = 1;
+layout(constant_id = BSPLINE_SPEC_EXPLICIT) const int EXPLICIT = 0;  // 1: t from positions[], 0: the uniform grid
 // The extrapolation mode of every sample (EXTEND .. PERIODIC), or -1: each curve's own (batches,
 // and explicit positions). A specialization for uniform grids, because lavapipe runs every
 // mode's code for every sample otherwise.
-layout(constant_id = 11) const int EXTRAPOLATION = -1;
+layout(constant_id = BSPLINE_SPEC_EXTRAPOLATION) const int EXTRAPOLATION = -1;
 // Knots a run may step past (next_span) without a sample in them before it searches instead.
 // On lavapipe a lane that leaves the span loop to search idles until the vector's other lanes
 // leave it too, so sorted grids that skip a few knots (irregular knots) walk; the host sets 1
 // (search after one step) for explicit positions and sparse grids.
-layout(constant_id = 12) const int WALK = 1;
+layout(constant_id = BSPLINE_SPEC_WALK) const int WALK = 1;
 // 1 where a job's sample indices may pass 2^32 - 1 (64-bit indices, as two uints); 0: they fit
 // in one uint, and each sample skips the high word's carry, conversion and comparison.
-layout(constant_id = 13) const int WIDE_INDEX = 1;
+layout(constant_id = BSPLINE_SPEC_WIDE_INDEX) const int WIDE_INDEX = 1;
 // 0 where no curve is periodic: the seam's comparison (t_m takes t_0's value) is left out.
-layout(constant_id = 14) const int ANY_PERIODIC = 1;
+layout(constant_id = BSPLINE_SPEC_ANY_PERIODIC) const int ANY_PERIODIC = 1;
 // VEC4_BLOCKS (the module built with BSPLINE_VEC4_BLOCKS): each lane takes BLOCK consecutive
 // samples of its team's window of BLOCK * LANES and stores them as one vector (values4), which
 // lavapipe writes in one pass over the lanes instead of BLOCK. A window whose samples lie in two
@@ -60,45 +60,20 @@ const int BLOCK = 4;
 
 const int RECIPROCALS = MAX_DEGREE * (MAX_DEGREE + 1) / 2;
 
-struct Curve {
-  REAL range_a, range_b, step, domain_a, domain_b;
-  int degree, dimension;
-  uint intervals, knot_base, coefficient_base, periodic, extrapolation, output_base, stride, tangent_base,
-      sample_start, total_lo, total_hi;
-  uint last_lo, last_hi;  // the index of its last sample, which is range_b (none: all bits set)
-};
-
-Curve load_curve(uint index) {
-  Curve c;
-  if (BATCH == 0) {
-    c = Curve(job.range_a, job.range_b, job.step, job.domain_a, job.domain_b, int(job.degree), int(job.dimension),
-              job.intervals, job.knot_base, job.coefficient_base, job.periodic, job.extrapolation, job.output_base,
-              job.stride, job.tangent_base, job.sample_start, job.total_lo, job.total_hi, 0u, 0u);
-  } else {
-    const uint i = index * CURVE_INTS;
-    const uint r = index * CURVE_REALS;
-    c = Curve(curve_reals[r], curve_reals[r + 1u], curve_reals[r + 2u], curve_reals[r + 3u], curve_reals[r + 4u],
-              int(curve_ints[i]), int(curve_ints[i + 1u]), curve_ints[i + 2u], curve_ints[i + 3u],
-              curve_ints[i + 4u], curve_ints[i + 5u], curve_ints[i + 6u], curve_ints[i + 7u], curve_ints[i + 8u],
-              curve_ints[i + 9u], curve_ints[i + 10u], curve_ints[i + 11u], curve_ints[i + 12u], 0u, 0u);
-  }
-  // numpy.linspace's rule: the last of several samples is range_b exactly.
-  const bool several = c.total_hi > 0u || c.total_lo > 1u;
-  c.last_lo = several ? c.total_lo - 1u : 0xffffffffu;
-  c.last_hi = several ? c.total_hi - (c.total_lo == 0u ? 1u : 0u) : 0xffffffffu;
-  return c;
+// Curve `index` of a batch's table, or the push constants' one curve.
+CurveRecord load_curve(uint index) {
+  if (BATCH == 0) return job.curve;
+  return curves[index];
 }
 
 // The batch curve holding dispatch sample g of this workgroup: the last one whose
-// sample_start <= g, between the workgroup's first curve and the next workgroup's (the host
-// lists them after the curves' rows).
+// sample_start <= g, between the workgroup's first curve and the next workgroup's.
 uint curve_of(uint g) {
-  const uint groups = job.curves * CURVE_INTS;
-  uint lo = curve_ints[groups + gl_WorkGroupID.x];
-  uint hi = min(curve_ints[groups + gl_WorkGroupID.x + 1u] + 1u, job.curves);
+  uint lo = group_first_curve[gl_WorkGroupID.x];
+  uint hi = min(group_first_curve[gl_WorkGroupID.x + 1u] + 1u, job.curves);
   while (hi - lo > 1u) {
     const uint mid = lo + (hi - lo) / 2u;
-    if (curve_ints[mid * CURVE_INTS + SAMPLE_START_FIELD] <= g) {
+    if (curves[mid].sample_start <= g) {
       lo = mid;
     } else {
       hi = mid;
@@ -165,7 +140,7 @@ REAL not_a_number() {
 
 // Sample g of `curve`: its position after the extrapolation rule (the seam of a periodic
 // spline taken to t_0), or `outside` when it gets NaN (Extrapolation::nan).
-REAL sample_position(Curve curve, uint g, out bool outside) {
+REAL sample_position(CurveRecord curve, uint g, out bool outside) {
   const REAL a = curve.domain_a;
   const REAL b = curve.domain_b;
   const uint local = g - curve.sample_start;
@@ -205,7 +180,7 @@ REAL sample_position(Curve curve, uint g, out bool outside) {
 
 // One past the batch curve's last sample (none for one curve: the largest uint). The host
 // starts each curve at a run's first sample, so the samples between two curves are gaps.
-uint curve_end(Curve curve) { return BATCH != 0 ? curve.sample_start + curve.total_lo : 0xffffffffu; }
+uint curve_end(CurveRecord curve) { return BATCH != 0 ? curve.sample_start + curve.samples : 0xffffffffu; }
 
 // The dispatch sample that is an invocation's s-th (first_sample: its first, from
 // first_sample_of_invocation): LANES apart, or with VEC4_BLOCKS, BLOCK consecutive ones of each
@@ -251,8 +226,8 @@ REAL inverse_next[INVERSES];
 // What load_span and next_span read and compute, in one place so both give the same values:
 // knot k of span j's cache, where span j's coefficients start, and reciprocal (p, r) from the
 // cached knots.
-REAL span_knot(Curve curve, uint j, int n, int k) { return knots[curve.knot_base + j - uint(n) + 1u + uint(k)]; }
-uint span_coefficients(Curve curve, uint j, int n, int d) { return curve.coefficient_base + (j - uint(n)) * uint(d); }
+REAL span_knot(CurveRecord curve, uint j, int n, int k) { return knots[curve.knot_base + j - uint(n) + 1u + uint(k)]; }
+uint span_coefficients(CurveRecord curve, uint j, int n, int d) { return curve.coefficient_base + (j - uint(n)) * uint(d); }
 // The cache of span j (next false) or of span j + 1 (next true, VEC4_BLOCKS).
 #ifdef BSPLINE_VEC4_BLOCKS
 REAL cached_knot(bool next, int k) { return next ? lambda_next[k] : lambda[k]; }
@@ -268,7 +243,7 @@ REAL span_reciprocal(bool next, int n, int p, int r) {
 }
 
 // Fills the cache for span j of `curve` (degree n, dimension d).
-void load_span(Curve curve, uint j, int n, int d) {
+void load_span(CurveRecord curve, uint j, int n, int d) {
   for (int k = 0; k < 2 * MAX_DEGREE; ++k) {
     if (k < 2 * n) lambda[k] = span_knot(curve, j, n, k);
   }
@@ -287,7 +262,7 @@ void load_span(Curve curve, uint j, int n, int d) {
 // and only one knot, d coefficients and one reciprocal per level are read or computed (by
 // load_span's functions, so the same values). Sorted samples take this step at every knot
 // they pass, load_span only after a search.
-void next_span(Curve curve, uint j, int n, int d) {
+void next_span(CurveRecord curve, uint j, int n, int d) {
   for (int k = 0; k < 2 * MAX_DEGREE; ++k) {
     if (k < 2 * n - 1) {
       lambda[k] = lambda[k + 1];
@@ -360,7 +335,7 @@ void basis_functions(REAL x, int n, bool next, precise out REAL N[BASIS], precis
 void evaluate_run(uint first_sample, int s_begin, int s_end) {
   if (first_sample >= job.count) return;
   uint curve_index = BATCH != 0 ? curve_of(first_sample) : 0u;
-  Curve curve = load_curve(curve_index);
+  CurveRecord curve = load_curve(curve_index);
   uint next_start = curve_end(curve);  // where the batch's next curve (or a gap) begins
   // This run's samples on this curve: the dispatch's, and the curve's in a batch (one comparison
   // a sample instead of three).
@@ -379,12 +354,10 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
   int s = s_begin;
   for (;;) {  // one curve per pass
     // Fixed by specialization where the pipeline has one degree and dimension: constant loops.
-    const int n = DEGREE > 0 ? DEGREE : curve.degree;
-    const int d = DIMENSION > 0 ? DIMENSION : curve.dimension;
+    const int n = DEGREE > 0 ? DEGREE : int(curve.degree);
+    const int d = DIMENSION > 0 ? DIMENSION : int(curve.dimension);
     const uint first_span = uint(n);
     const uint last_span = first_span + curve.intervals - 1u;
-    // A batch's table is relative to the target's start, job.output_base.
-    const uint batch_base = BATCH != 0 ? job.output_base : 0u;
     while (s < run_end) {  // one search per pass
       uint g = sample_of(first_sample, s);
       bool outside;
@@ -407,8 +380,8 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
 
           // NaN outside (Extrapolation::nan), else zero above the degree, else the sum.
           const uint local = g - curve.sample_start;
-          const uint out_base = batch_base + curve.output_base + local * curve.stride;
-          const uint tangent_out = batch_base + curve.tangent_base + local * curve.stride;
+          const uint out_base = job.target_base + curve.output_base + local * curve.stride;
+          const uint tangent_out = job.target_base + curve.tangent_base + local * curve.stride;
           for (int k = 0; k < MAX_DIMENSION; ++k) {
             if (k >= d) continue;
             precise REAL sum = REAL(0);

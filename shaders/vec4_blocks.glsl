@@ -27,7 +27,7 @@ void copy_next_to_cache() {
 
 // With both caches holding the same span, the _next cache becomes span `j_next` (the one after):
 // next_span steps the span cache on, and the two swap.
-void step_next_cache(Curve curve, uint j_next, int n) {
+void step_next_cache(CurveRecord curve, uint j_next, int n) {
   next_span(curve, j_next, n, 1);
   for (int k = 0; k < LAMBDAS; ++k) {
     const REAL kept = lambda_next[k];
@@ -48,7 +48,7 @@ void step_next_cache(Curve curve, uint j_next, int n) {
 
 // VEC4_BLOCKS: this lane's BLOCK samples from `first`, each in span j (the cache) or j + 1
 // (the _next cache) as it lies, stored as one vector.
-void evaluate_block(Curve curve, uint first, int n) {
+void evaluate_block(CurveRecord curve, uint first, int n) {
   REAL v[BLOCK];
   for (int i = 0; i < BLOCK; ++i) {
     bool outside;
@@ -63,7 +63,7 @@ void evaluate_block(Curve curve, uint first, int n) {
     }
     v[i] = outside ? not_a_number() : (DERIVATIVE > n ? REAL(0) : sum);
   }
-  values4[(curve.output_base + first - curve.sample_start) / uint(BLOCK)] = REAL4(v[0], v[1], v[2], v[3]);
+  values4[(job.target_base + curve.output_base + first - curve.sample_start) / uint(BLOCK)] = REAL4(v[0], v[1], v[2], v[3]);
 }
 
 // VEC4_BLOCKS: the run's windows of BLOCK * LANES consecutive samples from window `w`, while
@@ -76,7 +76,7 @@ uint evaluate_blocks(uint first_sample, uint w) {
   const uint lane = gl_LocalInvocationID.x % uint(LANES);
   const uint team = team_of(first_sample);
   const uint window = uint(BLOCK * LANES);
-  const Curve curve = load_curve(0u);
+  const CurveRecord curve = load_curve(0u);
   const int n = DEGREE;
   const uint first_span = uint(n);
   const uint last_span = first_span + curve.intervals - 1u;

@@ -6,9 +6,9 @@
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 
-layout(constant_id = 1) const int DIMENSION = 1;
-layout(constant_id = 4) const int RUN = 1;
-layout(constant_id = 9) const int LANES = 1;
+layout(constant_id = BSPLINE_SPEC_DIMENSION) const int DIMENSION = 1;
+layout(constant_id = BSPLINE_SPEC_RUN) const int RUN = 1;
+layout(constant_id = BSPLINE_SPEC_LANES) const int LANES = 1;
 
 void main() {
   const uint first_sample = first_sample_of_invocation(RUN, LANES);

@@ -18,7 +18,7 @@ add_executable(bspline_tests
   test_plot.cpp
   test_limits.cpp
   test_resources.cpp)
-target_link_libraries(bspline_tests PRIVATE bspline::core bspline::vulkan bspline_cli_lib GTest::gtest_main bspline::warnings)
+target_link_libraries(bspline_tests PRIVATE bspline::core bspline::vulkan bspline_vulkan_testing bspline_cli_lib GTest::gtest_main bspline_warnings)
 target_compile_definitions(bspline_tests PRIVATE BSPLINE_EXE="$<TARGET_FILE:bspline>")
 add_dependencies(bspline_tests bspline)
 # The Vulkan tests (and the CLI's default --device auto) run on Mesa's lavapipe.
@@ -35,7 +35,7 @@ gtest_discover_tests(bspline_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "
 find_library(VULKAN_LIBRARY NAMES vulkan REQUIRED)
 add_executable(bspline_embedding_tests test_embedding.cpp)
 target_link_libraries(bspline_embedding_tests PRIVATE bspline::core bspline::vulkan ${VULKAN_LIBRARY}
-  GTest::gtest_main bspline::warnings)
+  GTest::gtest_main bspline_warnings)
 target_compile_options(bspline_embedding_tests PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-missing-field-initializers>)
 gtest_discover_tests(bspline_embedding_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=${lavapipe_icd}")
 

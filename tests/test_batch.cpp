@@ -12,6 +12,7 @@
 #include "bspline/error.hpp"
 #include "bspline/interpolate.hpp"
 #include "bspline/vulkan/batch.hpp"
+#include "bspline/vulkan/buffer.hpp"
 #include "bspline/vulkan/evaluator.hpp"
 #include "helpers.hpp"
 #include "oracles.hpp"
@@ -76,8 +77,7 @@ TEST(BatchFit, TheFirstFailingCurveIsNamed) {
 TEST_F(VulkanBatch, OneDispatchEqualsEachCurveAlone) {
   const Curves curves = mixed_curves(50);
   const std::vector<Spline> splines = interpolate_all(curves.problems);
-  for (Precision precision : {Precision::f32, Precision::f64}) {
-    if (precision == Precision::f64 && !context_->info().float64) continue;
+  for (Precision precision : precisions()) {
     Batch batch(*context_, splines, precision);
     std::vector<CurveRequest> requests;
     for (std::size_t i = 0; i < splines.size(); ++i) {
@@ -115,6 +115,7 @@ TEST_F(VulkanBatch, OneDispatchEqualsEachCurveAlone) {
       EXPECT_LE(worst, 1e-6) << "float32 batch vs float32 alone, order " << order;
     }
   }
+  skip_unless_float64();
 }
 
 // A curve of at least 8 runs starts a run of the shader's, so the dispatch holds gaps between

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "bspline/vulkan/context.hpp"
 #include "cli_runner.hpp"
 
 using namespace cli_runner;
@@ -230,14 +231,27 @@ TEST_F(Cli, GpuWithoutADeviceIsAnError) {
   expect_no_files_but({"seed.csv"});
 }
 
-TEST_F(Cli, DevicesListsLavapipe) {
+// What `bspline devices` prints is what each device reports through the library.
+TEST_F(Cli, DevicesListsWhatEachDeviceReports) {
   const Result r = run("devices");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("gpu:0  llvmpipe"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("type CPU"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("float64 yes"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("maxStorageBufferRange 134217728"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("maxComputeWorkGroupCount.x 65535"), std::string::npos) << r.out;
+  const std::vector<bspline::vulkan::DeviceInfo> devices = bspline::vulkan::Context::list_devices();
+  ASSERT_FALSE(devices.empty());
+  for (const bspline::vulkan::DeviceInfo& d : devices) {
+    const std::string name = "gpu:" + std::to_string(d.index) + "  " + d.name + "\n";
+    const std::size_t at = r.out.find(name);
+    ASSERT_NE(at, std::string::npos) << r.out;
+    const std::string block = r.out.substr(at, r.out.find("gpu:", at + 1) - at);
+    for (const std::string& line :
+         {"type " + std::string(bspline::vulkan::type_name(d.type)) + ",",
+          "float64 " + std::string(d.float64 ? "yes" : "no"),
+          "maxStorageBufferRange " + std::to_string(d.max_storage_buffer_range) + ",",
+          "maxComputeWorkGroupCount.x " + std::to_string(d.max_workgroup_count_x) + ",",
+          "maxComputeWorkGroupSize.x " + std::to_string(d.max_workgroup_size_x) + ",",
+          "subgroupSize " + std::to_string(d.subgroup_size) + "\n"}) {
+      EXPECT_NE(block.find(line), std::string::npos) << line << " in\n" << block;
+    }
+  }
   const Result none = run("devices", no_driver);
   EXPECT_EQ(none.code, 1);
   EXPECT_NE(none.err.find("no Vulkan device"), std::string::npos) << none.err;

@@ -52,8 +52,12 @@ TEST(Limits, ClusteredParametersFitOrSayTheSystemIsIllConditioned) {
   std::vector<double> t = {0};
   for (int i = 1; i < 60; ++i) t.push_back(t.back() + (i % 2 == 0 ? 1.0 : 1e-12));
   const std::vector<double> p = oracle::random_values(t.size(), 3);
+  std::vector<double> even(t.size());
+  for (std::size_t i = 0; i < even.size(); ++i) even[i] = static_cast<double>(i);
   for (int degree : {1, 3, 5}) {
     exact_enough_or_named(t, p, 1, degree, Boundary::natural(), "ill-conditioned");
+    // The same points evenly spaced are well conditioned: solved, to 1e-10.
+    EXPECT_TRUE(exact_enough_or_named(even, p, 1, degree, Boundary::natural(), "none expected")) << degree;
   }
   // One tight cluster in an otherwise even spacing.
   std::vector<double> cluster = oracle::irregular_t(40, 4);
@@ -88,6 +92,9 @@ TEST(Limits, HugeAndTinyMagnitudesAreExactEnough) {
 TEST(Limits, ValuesNearTheTopOfTheRangeFitOrSayTheyOverflow) {
   const std::vector<double> t = oracle::irregular_t(30, 9);
   std::vector<double> p = oracle::random_values(30, 10);
+  std::vector<double> large = p;
+  for (double& v : large) v *= 1e307;  // room to overshoot: solved, to 1e-10
+  EXPECT_TRUE(exact_enough_or_named(t, large, 1, 3, Boundary::natural(), "none expected"));
   for (double& v : p) v *= 1.7e308;  // the spline overshoots them between the points
   exact_enough_or_named(t, p, 1, 3, Boundary::natural(), "overflow");
 }
@@ -129,6 +136,11 @@ TEST(Limits, DegreeFifteenIsExactEnoughOrIllConditioned) {
   exact_enough_or_named(t, p, 1, 15, helpers::clamped_for(15, 1), "ill-conditioned");
   const std::vector<double> closed = helpers::closed(p, 1);
   exact_enough_or_named(t, closed, 1, 15, Boundary::periodic(), "ill-conditioned");
+  // Evenly spaced, every end condition of degree 15 is well conditioned: solved, to 1e-10.
+  std::vector<double> even(t.size());
+  for (std::size_t i = 0; i < even.size(); ++i) even[i] = static_cast<double>(i);
+  EXPECT_TRUE(exact_enough_or_named(even, p, 1, 15, helpers::clamped_for(15, 1), "none expected"));
+  EXPECT_TRUE(exact_enough_or_named(even, closed, 1, 15, Boundary::periodic(), "none expected"));
 }
 
 TEST(Limits, TenMillionPoints) {

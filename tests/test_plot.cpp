@@ -52,14 +52,22 @@ bool curve_near(const Image& image, const Figure& figure, double x, double y) {
 TEST(Plot, PngOfTheSeedExampleDrawsTheCpuCurveAndNothingFarFromIt) {
   const PointTable table = seed_table();
   const Spline spline = interpolate(table.points(), 3, Boundary::natural());
-  const Figure figure = make_figure(spline, table, 1000);
-  const Image image = render_image(spline, figure);
+  const PngPlot plot = render_png_plot(spline, table, 1000);
+  const Figure& figure = plot.figure;
+  const Image& image = plot.image;
   ASSERT_EQ(image.width, figure.width);
+  // The figure is framed by the device's float32 samples, on the CPU's grid and close to its values.
+  const Figure cpu = cpu_figure(spline, table, 1000);
+  ASSERT_EQ(cpu.curve.size(), figure.curve.size());
+  for (std::size_t i = 0; i < cpu.curve.size(); ++i) {
+    EXPECT_EQ(cpu.curve[i][0], figure.curve[i][0]) << i;
+    EXPECT_NEAR(cpu.curve[i][1], figure.curve[i][1], 1e-5) << i;
+  }
   ASSERT_EQ(image.rgba.size(), static_cast<std::size_t>(figure.width) * figure.height * 4);
   // Every 10th CPU sample lies on drawn curve pixels.
   std::size_t missed = 0;
-  for (std::size_t i = 0; i < figure.curve.size(); i += 10) {
-    missed += curve_near(image, figure, figure.px(figure.curve[i][0]), figure.py(figure.curve[i][1])) ? 0 : 1;
+  for (std::size_t i = 0; i < cpu.curve.size(); i += 10) {
+    missed += curve_near(image, figure, figure.px(cpu.curve[i][0]), figure.py(cpu.curve[i][1])) ? 0 : 1;
   }
   EXPECT_EQ(missed, 0u);
   // Inside the plot area, pixels more than 12 px from every sample and point are background.
@@ -89,7 +97,7 @@ TEST(Plot, PngOfTheSeedExampleDrawsTheCpuCurveAndNothingFarFromIt) {
 TEST(Plot, SvgHoldsTheCurveThePointsAndLabelledAxes) {
   const PointTable table = seed_table();
   const Spline spline = interpolate(table.points(), 3, Boundary::natural());
-  const Figure figure = make_figure(spline, table, 200);
+  const Figure figure = cpu_figure(spline, table, 200);
   const std::string svg = render_svg(figure);
   EXPECT_NE(svg.find("<polyline"), std::string::npos);
   std::size_t circles = 0;
@@ -115,9 +123,10 @@ TEST(Plot, PlanarCurvesPlotTheirFirstTwoComponents) {
   table.values[17] = table.values[1];
   table.dimension = 2;
   const Spline spline = interpolate(table.points(), 3, Boundary::periodic());
-  const Figure figure = make_figure(spline, table, 400);
+  const PngPlot plot = render_png_plot(spline, table, 400);
+  const Figure& figure = plot.figure;
   EXPECT_FALSE(figure.function_of_t);
-  const Image image = render_image(spline, figure);
+  const Image& image = plot.image;
   std::size_t missed = 0;
   for (std::size_t i = 0; i < figure.curve.size(); i += 8) {
     missed += curve_near(image, figure, figure.px(figure.curve[i][0]), figure.py(figure.curve[i][1])) ? 0 : 1;

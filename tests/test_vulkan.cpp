@@ -16,6 +16,7 @@
 #include "bspline/vulkan/buffer.hpp"
 #include "bspline/vulkan/context.hpp"
 #include "bspline/vulkan/evaluator.hpp"
+#include "bspline/vulkan/testing.hpp"
 #include "helpers.hpp"
 #include "oracles.hpp"
 #include "vulkan_fixture.hpp"
@@ -173,6 +174,7 @@ TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
   EXPECT_LE(worst64, 1e-12);
   EXPECT_LE(worst32, 1e-5);
   EXPECT_LE(worst32_extended, 1e-3);
+  EXPECT_LE(worst32_exact, 2e-4);  // float32's t and knots: the float32 issue tightens this
   std::printf(
       "[ measured ] max relative difference to the CPU: float64 %.3g; float32 %.3g against float-rounded inputs "
       "(%.3g extending up to two intervals past the ends), %.3g against the exact spline (orders below the degree)\n",
@@ -192,8 +194,7 @@ TEST_F(Vulkan, UniformSamplesMatchTheCpuGrid) {
   x.back() = b;
   std::vector<double> cpu(count * 2);
   spline.evaluate(x, cpu, 1);
-  for (Precision precision : {Precision::f64, Precision::f32}) {
-    if (precision == Precision::f64 && !context_->info().float64) continue;
+  for (Precision precision : precisions()) {
     Evaluator evaluator(*context_, spline, precision);
     std::vector<double> gpu(count * 2);
     std::size_t next = 0;
@@ -205,6 +206,7 @@ TEST_F(Vulkan, UniformSamplesMatchTheCpuGrid) {
     EXPECT_EQ(next, count);
     EXPECT_LE(relative_difference(gpu, cpu, p), precision == Precision::f64 ? 1e-12 : 1e-5);
   }
+  skip_unless_float64();
 }
 
 // A job of more than 2^32 samples takes the shader's 64-bit sample indices (WIDE_INDEX; smaller
@@ -334,8 +336,7 @@ TEST_F(Vulkan, Vec4BlocksGiveTheSameBitsAsOneSampleAtATime) {
   x.back() = b;
   for (int degree : {1, 2, 3, 5}) {
     const Spline spline = interpolate({t, p, 1}, degree, clamped_for(degree, 1));
-    for (Precision precision : {Precision::f64, Precision::f32}) {
-      if (precision == Precision::f64 && !context_->info().float64) continue;
+    for (Precision precision : precisions()) {
       for (int order : {0, 1, degree}) {
         auto run = [&](std::uint32_t samples_per_invocation) {
           EvaluatorOptions options;
@@ -346,7 +347,7 @@ TEST_F(Vulkan, Vec4BlocksGiveTheSameBitsAsOneSampleAtATime) {
             out.insert(out.end(), v.begin(), v.end());
           });
           // lavapipe, a CPU device: blocks at the default run, never at one sample a run.
-          EXPECT_EQ(evaluator.stats().vec4_blocks, samples_per_invocation == 0);
+          EXPECT_EQ(bspline::vulkan::testing::last_job_took_vec4_blocks(evaluator), samples_per_invocation == 0);
           return out;
         };
         const std::vector<double> blocks = run(0);
@@ -359,6 +360,7 @@ TEST_F(Vulkan, Vec4BlocksGiveTheSameBitsAsOneSampleAtATime) {
       }
     }
   }
+  skip_unless_float64();
 }
 
 // record() into a renderer's buffer takes vec4 blocks too where the offset is a multiple of 4
@@ -369,15 +371,14 @@ TEST_F(Vulkan, Vec4BlocksIntoADeviceBufferAtAnOffset) {
   const Spline spline = interpolate({t, p, 1}, 3, Boundary::natural());
   const std::size_t count = 19 * 100 + 13;
   const VkDeviceSize offset = 256;  // a multiple of every device's minStorageBufferOffsetAlignment
-  for (Precision precision : {Precision::f64, Precision::f32}) {
-    if (precision == Precision::f64 && !context_->info().float64) continue;
+  for (Precision precision : precisions()) {
     const std::size_t real = precision == Precision::f64 ? 8 : 4;
     Evaluator evaluator(*context_, spline, precision);
     Buffer buffer(*context_, offset + count * real + 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
     auto* bytes = static_cast<unsigned char*>(buffer.mapped());
     std::memset(bytes, 0xff, offset + count * real + 64);
     evaluator.evaluate_uniform_into(buffer.handle(), offset, count, t.front(), t.back(), 0);
-    EXPECT_TRUE(evaluator.stats().vec4_blocks);
+    EXPECT_TRUE(bspline::vulkan::testing::last_job_took_vec4_blocks(evaluator));
     std::vector<double> streamed;
     evaluator.evaluate_uniform(count, t.front(), t.back(), 0, {}, [&](std::size_t, std::span<const double> values) {
       streamed.insert(streamed.end(), values.begin(), values.end());
@@ -390,6 +391,7 @@ TEST_F(Vulkan, Vec4BlocksIntoADeviceBufferAtAnOffset) {
     EXPECT_EQ(bytes[offset - 1], 0xff);             // nothing before the offset
     EXPECT_EQ(bytes[offset + count * real], 0xff);  // nor past the end
   }
+  skip_unless_float64();
 }
 
 // The float sink gets the device's floats (f32) or the doubles rounded to float (f64): the
@@ -430,9 +432,9 @@ TEST_F(Vulkan, StagedOutputEqualsDirectOutput) {
   const Spline spline = interpolate({t, p, 2}, 4, clamped_for(4, 2));
   auto run = [&](bool staged) {
     EvaluatorOptions options;
-    options.force_staging = staged;
     options.chunk_samples = 1000;
-    Evaluator evaluator(*context_, spline, Precision::f32, options);
+    Evaluator evaluator =
+        bspline::vulkan::testing::make_evaluator(*context_, spline, Precision::f32, options, {.staged = staged});
     std::vector<double> out;
     evaluator.evaluate_uniform(4321, t.front() - 1, t.back() + 1, 1, {}, [&](std::size_t, std::span<const double> v) {
       out.insert(out.end(), v.begin(), v.end());

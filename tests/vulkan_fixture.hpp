@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bspline/vulkan/context.hpp"
+#include "bspline/vulkan/evaluator.hpp"
 
 namespace helpers {
 
@@ -36,6 +37,15 @@ class Vulkan : public ::testing::Test {
   void TearDown() override {
     for (const std::string& m : *messages_) ADD_FAILURE() << "validation: " << m;
     messages_->clear();
+  }
+  // The precisions the device evaluates: float64 only with shaderFloat64. A test that loops
+  // over them ends with skip_unless_float64(), so that a device without it reports the skip.
+  static std::vector<bspline::vulkan::Precision> precisions() {
+    if (!context_->info().float64) return {bspline::vulkan::Precision::f32};
+    return {bspline::vulkan::Precision::f64, bspline::vulkan::Precision::f32};
+  }
+  static void skip_unless_float64() {
+    if (!context_->info().float64) GTEST_SKIP() << "float64 not run: the device has no shaderFloat64";
   }
   static inline Context* context_ = nullptr;
   static inline std::vector<std::string>* messages_ = nullptr;

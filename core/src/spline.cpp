@@ -28,6 +28,17 @@ void require_inside(std::span<const double> t, double a, double b) {
   }
 }
 
+Extrapolation check_sampling(const SamplingDomain& domain, int order, std::optional<Extrapolation> mode,
+                             std::span<const double> t) {
+  if (order < 0) throw Error(ErrorKind::parameter, "derivative order " + std::to_string(order) + " is negative");
+  const Extrapolation how = mode.value_or(domain.periodic ? Extrapolation::periodic : Extrapolation::extend);
+  if (how == Extrapolation::periodic && !domain.periodic) {
+    throw Error(ErrorKind::parameter, "periodic extrapolation needs a periodic spline");
+  }
+  if (how == Extrapolation::error) require_inside(t, domain.begin, domain.end);
+  return how;
+}
+
 Extrapolation parse_extrapolation(std::string_view name) {
   for (Extrapolation mode : {Extrapolation::extend, Extrapolation::clamp, Extrapolation::nan, Extrapolation::error,
                              Extrapolation::periodic}) {
@@ -255,20 +266,13 @@ void Spline::validate() const {
 
 void Spline::evaluate(std::span<const double> t, std::span<double> out, int order,
                       std::optional<Extrapolation> mode) const {
-  const Extrapolation how = mode.value_or(default_extrapolation());
-  if (order < 0) {
-    throw Error(ErrorKind::parameter, "derivative order " + std::to_string(order) + " is negative");
-  }
   if (out.size() != t.size() * dimension_) {
     throw Error(ErrorKind::parameter, "output holds " + std::to_string(out.size()) + " values, " +
                                           std::to_string(t.size() * dimension_) + " needed");
   }
-  if (how == Extrapolation::periodic && !periodic()) {
-    throw Error(ErrorKind::parameter, "periodic extrapolation needs a periodic spline (--bc periodic)");
-  }
+  const Extrapolation how = check_sampling(sampling_domain(), order, mode, t);
   const double a = domain_begin();
   const double b = domain_end();
-  if (how == Extrapolation::error) require_inside(t, a, b);
   const std::size_t d = dimension_;
   const EvaluationJob job{knots_, coefficients_.data(), d, degree_, order, how, a, b, periodic(), intervals()};
   with_fixed_degree(degree_, [&]<int Degree>() { evaluate_samples<Degree>(job, t, out); });

@@ -19,6 +19,7 @@
 #include "bspline/interpolate.hpp"
 #include "bspline/vulkan/context.hpp"
 #include "bspline/vulkan/evaluator.hpp"
+#include "grid.hpp"
 #include "io.hpp"
 #include "output.hpp"
 #include "spline_json.hpp"
@@ -154,9 +155,13 @@ Spline load_spline(const SplineSource& source) {
     return spline_from_json(source.spline_file, std::string(view(read_file(source.spline_file))));
   }
   if (source.input.empty()) throw usage("no input: give a points file (INPUT) or --spline FILE.json");
+  boundary_for(source, source.degree.value_or(3));  // the options' errors before the file's
+  return fit_points(read_points(source.input), source);
+}
+
+Spline fit_points(const PointTable& table, const SplineSource& source) {
   const int degree = source.degree.value_or(3);
   const Boundary boundary = boundary_for(source, degree);
-  const PointTable table = read_points(source.input);
   try {
     return interpolate(table.points(), degree, boundary);
   } catch (const Error& e) {
@@ -196,7 +201,6 @@ void run_sample(const SampleOptions& options) {
 
   DeviceOpening opening(options.device);
   const Spline spline = load_spline(options.source);
-  const Extrapolation how = mode.value_or(spline.default_extrapolation());
   std::vector<double> positions;  // --at
   std::size_t total = count;
   double a = range ? range->first : spline.domain_begin();
@@ -207,21 +211,22 @@ void run_sample(const SampleOptions& options) {
     a = *std::min_element(positions.begin(), positions.end());
     b = *std::max_element(positions.begin(), positions.end());
   }
-  // Refuse before writing anything: a mode error on some sample, or an output that cannot fit.
-  if (how == Extrapolation::periodic && !spline.periodic()) {
-    throw usage("--extrapolate periodic needs a periodic spline (--bc periodic)");
-  }
-  if (how == Extrapolation::error) {
-    for (double t : {a, b}) {
-      if (t < spline.domain_begin() || t > spline.domain_end()) {
-        const auto at = options.at ? std::find(positions.begin(), positions.end(), t) - positions.begin() : 0;
-        throw Error(
-            ErrorKind::domain,
-            (options.at ? *options.at + ": sample " + std::to_string(at + 1) + ": " : std::string("--range: ")) +
-                "t = " + format_number(t) + " is outside the domain [" + format_number(spline.domain_begin()) + ", " +
-                format_number(spline.domain_end()) + "] (--extrapolate error)");
-      }
+  // Refuse before writing anything: a mode or order the spline cannot take, a sample outside
+  // the domain under --extrapolate error, or an output that cannot fit.
+  const double ends[2] = {a, b};
+  Extrapolation how{};
+  try {
+    how = check_sampling(spline.sampling_domain(), options.derivative, mode,
+                         options.at ? std::span<const double>(positions) : std::span<const double>(ends));
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::domain || !e.index()) {
+      throw usage((mode ? "--extrapolate " + std::string(to_string(*mode)) + ": " : std::string()) + e.what());
     }
+    const std::size_t i = *e.index();
+    const std::string where = options.at ? *options.at + ": sample " + std::to_string(i + 1) : std::string("--range");
+    throw Error(ErrorKind::domain, where + ": t = " + format_number(options.at ? positions[i] : ends[i]) +
+                                       " is outside the domain [" + format_number(spline.domain_begin()) + ", " +
+                                       format_number(spline.domain_end()) + "] (--extrapolate error)");
   }
   check_space(options.output, format, total, spline.dimension());
 
@@ -231,21 +236,25 @@ void run_sample(const SampleOptions& options) {
       options.precision == "f32" || (device && !options.precision && !device->info().float64) ? vulkan::Precision::f32
                                                                                               : vulkan::Precision::f64;
   std::optional<vulkan::Evaluator> evaluator;
-  if (device) evaluator.emplace(*device, spline, precision);
+  if (device) {
+    try {
+      evaluator.emplace(*device, spline, precision);
+    } catch (const vulkan::VulkanError& e) {
+      if (e.failure() != vulkan::Failure::unsupported) throw;
+      throw vulkan::VulkanError(e.failure(), std::string(e.what()) + " (use --precision f32)", e.result());
+    }
+  }
   if (evaluator && precision == vulkan::Precision::f32) warn_float32_resolution(spline);
 
   OutputFile file(options.output);
   SampleWriter writer(file, format, spline.dimension(), total, csv_header(spline.dimension()));
-  const double step = total > 1 ? (b - a) / static_cast<double>(total - 1) : 0.0;
   // The sample positions of samples [first, first + t.size()).
   auto positions_of = [&](std::size_t first, std::span<double> t) {
     if (options.at) {
       std::copy_n(positions.begin() + static_cast<std::ptrdiff_t>(first), t.size(), t.begin());
-      return;
+    } else {
+      grid_positions(first, total, a, b, t);
     }
-    // numpy.linspace's rule: i * step + a, and exactly b at the end.
-    for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<double>(first + i) * step + a;
-    if (!t.empty() && first + t.size() == total && total > 1) t.back() = b;
   };
   const std::size_t chunk = std::min(total, evaluator ? evaluator->chunk_samples() : chunk_samples);
   // The device computes its own positions: the host works them out only for formats that hold them.

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "bspline/spline.hpp"
+#include "io.hpp"
 
 namespace bspline::cli {
 
@@ -31,6 +32,9 @@ struct SampleOptions {
 
 // Reads the points (or the spline file) and returns the spline. Throws Error.
 Spline load_spline(const SplineSource& source);
+// The spline through points already read (source's degree and --bc); errors name the file's
+// lines.
+Spline fit_points(const PointTable& table, const SplineSource& source);
 
 // bspline fit: writes the spline JSON to `output` (stdout when empty).
 void run_fit(const SplineSource& source, const std::string& output);

@@ -7,6 +7,7 @@
 
 #include "bspline/error.hpp"
 #include "bspline/vulkan/context.hpp"
+#include "grid.hpp"
 #include "output.hpp"
 
 namespace bspline::cli {
@@ -138,29 +139,23 @@ std::string tick_label(double value) {
   return text;
 }
 
-Figure make_figure(const Spline& spline, const PointTable& table, std::size_t count) {
+Figure make_figure(const PointTable& table, std::size_t dimension, double t_begin, double t_end, std::size_t count,
+                   const std::function<double(std::size_t, std::size_t)>& value) {
   Figure figure;
   figure.count = count;
-  figure.t_begin = spline.domain_begin();
-  figure.t_end = spline.domain_end();
-  const std::size_t d = spline.dimension();
+  figure.t_begin = t_begin;
+  figure.t_end = t_end;
+  const std::size_t d = dimension;
   figure.function_of_t = d == 1;
   // (std::string constructed, not assigned from a literal: GCC 12's -Wrestrict misfires there)
   figure.x_name = std::string(d == 1 ? "t" : "x");
   figure.y_name = std::string(d == 1 ? "f(t)" : "y");
   std::vector<double> t(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    t[i] = count == 1 ? figure.t_begin
-                      : figure.t_begin + static_cast<double>(i) * (figure.t_end - figure.t_begin) /
-                                             static_cast<double>(count - 1);
-  }
-  if (count > 1) t.back() = figure.t_end;
-  std::vector<double> values(count * d);
-  spline.evaluate(t, values);
+  grid_positions(0, count, t_begin, t_end, t);
   std::vector<double> xs, ys;
   for (std::size_t i = 0; i < count; ++i) {
-    const double x = d == 1 ? t[i] : values[i * d];
-    const double y = d == 1 ? values[i] : values[i * d + 1];
+    const double x = d == 1 ? t[i] : value(i, 0);
+    const double y = d == 1 ? value(i, 0) : value(i, 1);
     figure.curve.push_back({x, y});
     xs.push_back(x);
     ys.push_back(y);
@@ -177,6 +172,15 @@ Figure make_figure(const Spline& spline, const PointTable& table, std::size_t co
   figure.x_ticks = nice_ticks(figure.x_min, figure.x_max);
   figure.y_ticks = nice_ticks(figure.y_min, figure.y_max);
   return figure;
+}
+
+Figure cpu_figure(const Spline& spline, const PointTable& table, std::size_t count) {
+  const double a = spline.domain_begin(), b = spline.domain_end();
+  const std::size_t d = spline.dimension();
+  std::vector<double> t(count), values(count * d);
+  grid_positions(0, count, a, b, t);
+  spline.evaluate(t, values);
+  return make_figure(table, d, a, b, count, [&](std::size_t i, std::size_t k) { return values[i * d + k]; });
 }
 
 std::string render_svg(const Figure& f) {
@@ -259,12 +263,11 @@ void run_plot(const PlotOptions& options) {
                                           ": a plot is written to a .png or .svg file");
   }
   const PointTable table = read_points(options.source.input);
-  const Spline spline = load_spline(options.source);
-  const Figure figure = make_figure(spline, table, count);
+  const Spline spline = fit_points(table, options.source);
   std::string bytes;
   if (png) {
     try {
-      bytes = encode_png(render_image(spline, figure));
+      bytes = encode_png(render_png_plot(spline, table, count).image);
     } catch (const vulkan::VulkanError& error) {
       throw vulkan::VulkanError(error.failure(),
                                 std::string("a PNG plot is drawn on a Vulkan device: ") + error.what() +
@@ -272,7 +275,7 @@ void run_plot(const PlotOptions& options) {
                                 error.result());
     }
   } else {
-    bytes = render_svg(figure);
+    bytes = render_svg(cpu_figure(spline, table, count));
   }
   OutputFile file(options.output);
   file.write(bytes);

@@ -1,13 +1,14 @@
 // bspline plot: the curve, its points and labelled axes, as SVG (written from the CPU's
 // samples) or PNG (drawn by an offscreen Vulkan graphics pipeline whose vertex buffer the
-// evaluator's compute shader fills, on a device it adopts from the renderer). A
-// one-dimensional spline is drawn as f(t) against t; two or more dimensions as the planar
-// curve of the first two components.
+// evaluator's compute shader fills, on a device it adopts from the renderer). Either way the
+// curve is evaluated once, on `bspline sample`'s grid. A one-dimensional spline is drawn as
+// f(t) against t; two or more dimensions as the planar curve of the first two components.
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,8 +45,12 @@ struct Figure {
   double py(double y) const { return top + (y_max - y) / (y_max - y_min) * (bottom - top); }
 };
 
-// Samples the spline `count` times over its domain and frames it with the points.
-Figure make_figure(const Spline& spline, const PointTable& table, std::size_t count);
+// Frames the curve's `count` samples over [t_begin, t_end] with the points: value(i, k) is
+// component k of sample i (k < 2).
+Figure make_figure(const PointTable& table, std::size_t dimension, double t_begin, double t_end, std::size_t count,
+                   const std::function<double(std::size_t, std::size_t)>& value);
+// The SVG's figure: the spline sampled `count` times over its domain on the CPU.
+Figure cpu_figure(const Spline& spline, const PointTable& table, std::size_t count);
 
 std::string render_svg(const Figure& figure);
 
@@ -55,9 +60,14 @@ struct Image {
 };
 
 // The PNG path: a Vulkan renderer of its own (its own instance and device, reached through
-// its own volk), the evaluator adopting its device to fill the curve's vertex buffer. Throws
-// vulkan::VulkanError when there is no device.
-Image render_image(const Spline& spline, const Figure& figure);
+// its own volk), the evaluator adopting its device to fill the curve's vertex buffer with
+// `count` samples, which also frame the figure. Throws vulkan::VulkanError when there is no
+// device.
+struct PngPlot {
+  Figure figure;
+  Image image;
+};
+PngPlot render_png_plot(const Spline& spline, const PointTable& table, std::size_t count);
 std::string encode_png(const Image& image);
 
 // The overlay the PNG draws with triangles: axes, ticks, tick labels and axis names (5x7

@@ -1,20 +1,19 @@
-// The PNG plot's renderer: an offscreen graphics pipeline with a device of its own, reached
-// through the CLI's own volk (beside the library's, whose symbols are local to it), lent to
-// the evaluator by adoption; the compute shader fills the curve's vertex buffer inside the
-// renderer's command buffer, which then draws it as a line strip over the axes and under the
-// point markers.
+// The PNG plot's renderer: an offscreen graphics pipeline on a device of its own (PlotDevice),
+// lent to the evaluator by adoption. The compute shader fills the curve's vertex buffer, whose
+// samples also frame the figure; a render pass then draws the axes, the curve as a line strip
+// and the point markers over it.
 #include <volk.h>  // first: the CLI's volk, VK_NO_PROTOTYPES
 
 #include <png.h>
 
 #include <algorithm>
-#include <functional>
 #include <string>
 #include <vector>
 
 #include "bspline/vulkan/context.hpp"
 #include "bspline/vulkan/evaluator.hpp"
 #include "plot.hpp"
+#include "plot_device.hpp"
 #include "plot_frag.h"
 #include "plot_vert.h"
 
@@ -22,8 +21,6 @@ namespace bspline::cli {
 namespace {
 
 using vulkan::check;
-using vulkan::Failure;
-using vulkan::VulkanError;
 
 // shaders/plot.vert's push constants.
 struct Draw {
@@ -34,144 +31,6 @@ struct Draw {
 };
 constexpr std::uint32_t source_grid = 0, source_values = 1;
 
-// The renderer's objects, destroyed in reverse order of creation (by the functions pushed
-// as they are made).
-class Cleanup {
- public:
-  Cleanup() = default;
-  Cleanup(const Cleanup&) = delete;
-  Cleanup& operator=(const Cleanup&) = delete;
-  ~Cleanup() {
-    for (auto it = undo_.rbegin(); it != undo_.rend(); ++it) (*it)();
-  }
-  void push(std::function<void()> undo) { undo_.push_back(std::move(undo)); }
-
- private:
-  std::vector<std::function<void()>> undo_;
-};
-
-struct Device {
-  VkInstance instance = VK_NULL_HANDLE;
-  VkPhysicalDevice physical = VK_NULL_HANDLE;
-  VkDevice device = VK_NULL_HANDLE;
-  std::uint32_t family = 0;
-  VkQueue queue = VK_NULL_HANDLE;
-  bool wide_lines = false;
-  VkPhysicalDeviceMemoryProperties memory{};
-};
-
-// A device with a queue that does graphics and compute: discrete, else integrated, else any.
-void create_device(Device& out, Cleanup& cleanup) {
-  if (volkInitialize() != VK_SUCCESS) throw VulkanError(Failure::no_loader, "no Vulkan loader (libvulkan.so.1)");
-  VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
-  app.pApplicationName = "bspline plot";
-  app.apiVersion = VK_API_VERSION_1_1;
-  VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
-  info.pApplicationInfo = &app;
-  const VkResult created = vkCreateInstance(&info, nullptr, &out.instance);
-  if (created == VK_ERROR_INCOMPATIBLE_DRIVER) throw VulkanError(Failure::no_device, "no Vulkan driver", created);
-  check(created, "vkCreateInstance");
-  volkLoadInstance(out.instance);
-  cleanup.push([instance = out.instance] { vkDestroyInstance(instance, nullptr); });
-  std::uint32_t count = 0;
-  check(vkEnumeratePhysicalDevices(out.instance, &count, nullptr), "vkEnumeratePhysicalDevices");
-  std::vector<VkPhysicalDevice> devices(count);
-  check(vkEnumeratePhysicalDevices(out.instance, &count, devices.data()), "vkEnumeratePhysicalDevices");
-  int best_rank = -1;
-  for (VkPhysicalDevice device : devices) {
-    VkPhysicalDeviceProperties properties;
-    vkGetPhysicalDeviceProperties(device, &properties);
-    std::uint32_t families = 0;
-    vkGetPhysicalDeviceQueueFamilyProperties(device, &families, nullptr);
-    std::vector<VkQueueFamilyProperties> family_properties(families);
-    vkGetPhysicalDeviceQueueFamilyProperties(device, &families, family_properties.data());
-    const VkQueueFlags want = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
-    for (std::uint32_t f = 0; f < families; ++f) {
-      if ((family_properties[f].queueFlags & want) != want) continue;
-      const int rank = properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU     ? 3
-                       : properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU ? 2
-                                                                                         : 1;
-      if (rank > best_rank) {
-        best_rank = rank;
-        out.physical = device;
-        out.family = f;
-      }
-      break;
-    }
-  }
-  if (out.physical == VK_NULL_HANDLE) {
-    throw VulkanError(Failure::no_device, "no Vulkan device with a graphics and compute queue for the PNG plot");
-  }
-  VkPhysicalDeviceFeatures supported;
-  vkGetPhysicalDeviceFeatures(out.physical, &supported);
-  VkPhysicalDeviceFeatures enabled{};
-  enabled.wideLines = supported.wideLines;
-  out.wide_lines = supported.wideLines == VK_TRUE;
-  vkGetPhysicalDeviceMemoryProperties(out.physical, &out.memory);
-  const float priority = 1;
-  VkDeviceQueueCreateInfo queue_info{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
-  queue_info.queueFamilyIndex = out.family;
-  queue_info.queueCount = 1;
-  queue_info.pQueuePriorities = &priority;
-  VkDeviceCreateInfo device_info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
-  device_info.queueCreateInfoCount = 1;
-  device_info.pQueueCreateInfos = &queue_info;
-  device_info.pEnabledFeatures = &enabled;
-  check(vkCreateDevice(out.physical, &device_info, nullptr, &out.device), "vkCreateDevice");
-  volkLoadDevice(out.device);
-  cleanup.push([device = out.device] {
-    vkDeviceWaitIdle(device);
-    vkDestroyDevice(device, nullptr);
-  });
-  vkGetDeviceQueue(out.device, out.family, 0, &out.queue);
-}
-
-std::uint32_t memory_type(const Device& device, std::uint32_t allowed, VkMemoryPropertyFlags want) {
-  for (std::uint32_t i = 0; i < device.memory.memoryTypeCount; ++i) {
-    if ((allowed >> i & 1) && (device.memory.memoryTypes[i].propertyFlags & want) == want) return i;
-  }
-  throw VulkanError(Failure::unsupported, "no suitable memory type for the plot");
-}
-
-VkDeviceMemory bind_memory(const Device& device, Cleanup& cleanup, VkMemoryRequirements requirements,
-                           VkMemoryPropertyFlags want) {
-  VkMemoryAllocateInfo allocate{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  allocate.allocationSize = requirements.size;
-  allocate.memoryTypeIndex = memory_type(device, requirements.memoryTypeBits, want);
-  VkDeviceMemory memory = VK_NULL_HANDLE;
-  check(vkAllocateMemory(device.device, &allocate, nullptr, &memory), "vkAllocateMemory");
-  cleanup.push([d = device.device, memory] { vkFreeMemory(d, memory, nullptr); });
-  return memory;
-}
-
-// A host-visible buffer, mapped.
-VkBuffer host_buffer(const Device& device, Cleanup& cleanup, VkDeviceSize size, VkBufferUsageFlags usage,
-                     void** mapped) {
-  VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
-  info.size = std::max<VkDeviceSize>(size, 16);
-  info.usage = usage;
-  VkBuffer buffer = VK_NULL_HANDLE;
-  check(vkCreateBuffer(device.device, &info, nullptr, &buffer), "vkCreateBuffer");
-  cleanup.push([d = device.device, buffer] { vkDestroyBuffer(d, buffer, nullptr); });
-  VkMemoryRequirements requirements;
-  vkGetBufferMemoryRequirements(device.device, buffer, &requirements);
-  const VkDeviceMemory memory = bind_memory(
-      device, cleanup, requirements, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
-  check(vkBindBufferMemory(device.device, buffer, memory, 0), "vkBindBufferMemory");
-  check(vkMapMemory(device.device, memory, 0, VK_WHOLE_SIZE, 0, mapped), "vkMapMemory");
-  return buffer;
-}
-
-VkShaderModule shader(const Device& device, Cleanup& cleanup, const std::uint32_t* code, std::size_t size) {
-  VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-  info.codeSize = size;
-  info.pCode = code;
-  VkShaderModule module = VK_NULL_HANDLE;
-  check(vkCreateShaderModule(device.device, &info, nullptr, &module), "vkCreateShaderModule");
-  cleanup.push([d = device.device, module] { vkDestroyShaderModule(d, module, nullptr); });
-  return module;
-}
-
 struct PipelineParts {
   VkShaderModule vertex, fragment;
   VkPipelineLayout layout;
@@ -181,8 +40,8 @@ struct PipelineParts {
 };
 
 // One pipeline of the plot's shaders: vertices of `stride` bytes read as `format`.
-VkPipeline pipeline(const Device& device, Cleanup& cleanup, const PipelineParts& parts,
-                    VkPrimitiveTopology topology, std::uint32_t stride, VkFormat format) {
+Owned<VkPipeline> pipeline(const PlotDevice& device, const PipelineParts& parts, VkPrimitiveTopology topology,
+                           std::uint32_t stride, VkFormat format) {
   VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
                                                {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
   stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -231,76 +90,15 @@ VkPipeline pipeline(const Device& device, Cleanup& cleanup, const PipelineParts&
   info.layout = parts.layout;
   info.renderPass = parts.render_pass;
   VkPipeline result = VK_NULL_HANDLE;
-  check(vkCreateGraphicsPipelines(device.device, VK_NULL_HANDLE, 1, &info, nullptr, &result),
+  check(vkCreateGraphicsPipelines(device.device(), VK_NULL_HANDLE, 1, &info, nullptr, &result),
         "vkCreateGraphicsPipelines");
-  cleanup.push([d = device.device, result] { vkDestroyPipeline(d, result, nullptr); });
-  return result;
+  return Owned<VkPipeline>(device.device(), result, vkDestroyPipeline);
 }
 
-void png_write(png_structp png, png_bytep data, png_size_t length) {
-  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), length);
-}
-
-}  // namespace
-
-Image render_image(const Spline& spline, const Figure& figure) {
-  Cleanup cleanup;  // declared first: destroyed after the evaluator and context below
-  Device device;
-  create_device(device, cleanup);
-  const VkDevice vk = device.device;
-  const VkExtent2D extent{static_cast<std::uint32_t>(figure.width), static_cast<std::uint32_t>(figure.height)};
-
-  // The evaluator on the renderer's device.
-  vulkan::Context context(
-      vulkan::AdoptedDevice{vkGetInstanceProcAddr, device.instance, device.physical, vk, device.family, device.queue});
-  vulkan::Evaluator evaluator(context, spline, vulkan::Precision::f32);
-  const vulkan::RecordTarget target{VK_NULL_HANDLE, 0, vulkan::Layout::std430, false};
-  const vulkan::Placement placement = evaluator.placement(target, figure.count);
-  void* curve_memory = nullptr;
-  const VkBuffer curve = host_buffer(device, cleanup, placement.end,
-                                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                     &curve_memory);
-  const auto overlay = overlay_triangles(figure);
-  const auto markers = marker_triangles(figure);
-  void* overlay_memory = nullptr;
-  void* marker_memory = nullptr;
-  const VkBuffer overlay_buffer =
-      host_buffer(device, cleanup, overlay.size() * 8, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, &overlay_memory);
-  const VkBuffer marker_buffer =
-      host_buffer(device, cleanup, markers.size() * 8, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, &marker_memory);
-  std::copy(overlay.begin(), overlay.end(), static_cast<std::array<float, 2>*>(overlay_memory));
-  std::copy(markers.begin(), markers.end(), static_cast<std::array<float, 2>*>(marker_memory));
-  void* pixels = nullptr;
-  const VkBuffer readback =
-      host_buffer(device, cleanup, VkDeviceSize{extent.width} * extent.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                  &pixels);
-
-  // The colour target and its render pass: cleared to white, left ready to be copied out.
-  VkImageCreateInfo image_info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-  image_info.imageType = VK_IMAGE_TYPE_2D;
-  image_info.format = VK_FORMAT_R8G8B8A8_UNORM;
-  image_info.extent = {extent.width, extent.height, 1};
-  image_info.mipLevels = 1;
-  image_info.arrayLayers = 1;
-  image_info.samples = VK_SAMPLE_COUNT_1_BIT;
-  image_info.tiling = VK_IMAGE_TILING_OPTIMAL;
-  image_info.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  VkImage image = VK_NULL_HANDLE;
-  check(vkCreateImage(vk, &image_info, nullptr, &image), "vkCreateImage");
-  cleanup.push([vk, image] { vkDestroyImage(vk, image, nullptr); });
-  VkMemoryRequirements image_requirements;
-  vkGetImageMemoryRequirements(vk, image, &image_requirements);
-  check(vkBindImageMemory(vk, image, bind_memory(device, cleanup, image_requirements, 0), 0), "vkBindImageMemory");
-  VkImageViewCreateInfo view_info{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-  view_info.image = image;
-  view_info.viewType = VK_IMAGE_VIEW_TYPE_2D;
-  view_info.format = image_info.format;
-  view_info.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-  VkImageView view = VK_NULL_HANDLE;
-  check(vkCreateImageView(vk, &view_info, nullptr, &view), "vkCreateImageView");
-  cleanup.push([vk, view] { vkDestroyImageView(vk, view, nullptr); });
+// One subpass writing a colour attachment, which it leaves for the copy out.
+Owned<VkRenderPass> make_render_pass(VkDevice vk, VkFormat format) {
   VkAttachmentDescription attachment{};
-  attachment.format = image_info.format;
+  attachment.format = format;
   attachment.samples = VK_SAMPLE_COUNT_1_BIT;
   attachment.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
   attachment.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
@@ -330,9 +128,49 @@ Image render_image(const Spline& spline, const Figure& figure) {
   pass_info.pDependencies = &after;
   VkRenderPass render_pass = VK_NULL_HANDLE;
   check(vkCreateRenderPass(vk, &pass_info, nullptr, &render_pass), "vkCreateRenderPass");
-  cleanup.push([vk, render_pass] { vkDestroyRenderPass(vk, render_pass, nullptr); });
+  return Owned<VkRenderPass>(vk, render_pass, vkDestroyRenderPass);
+}
+
+// The colour target, its render pass and framebuffer: cleared to white, left ready to be
+// copied out.
+struct Target {
+  Owned<VkDeviceMemory> memory;
+  Owned<VkImage> image;
+  Owned<VkImageView> view;
+  Owned<VkRenderPass> render_pass;
+  Owned<VkFramebuffer> framebuffer;
+};
+
+Target make_target(const PlotDevice& device, VkExtent2D extent) {
+  const VkDevice vk = device.device();
+  Target target;
+  VkImageCreateInfo image_info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+  image_info.imageType = VK_IMAGE_TYPE_2D;
+  image_info.format = VK_FORMAT_R8G8B8A8_UNORM;
+  image_info.extent = {extent.width, extent.height, 1};
+  image_info.mipLevels = 1;
+  image_info.arrayLayers = 1;
+  image_info.samples = VK_SAMPLE_COUNT_1_BIT;
+  image_info.tiling = VK_IMAGE_TILING_OPTIMAL;
+  image_info.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  VkImage image = VK_NULL_HANDLE;
+  check(vkCreateImage(vk, &image_info, nullptr, &image), "vkCreateImage");
+  target.image = Owned<VkImage>(vk, image, vkDestroyImage);
+  VkMemoryRequirements requirements;
+  vkGetImageMemoryRequirements(vk, image, &requirements);
+  target.memory = device.allocate(requirements, 0);
+  check(vkBindImageMemory(vk, image, target.memory.get(), 0), "vkBindImageMemory");
+  VkImageViewCreateInfo view_info{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+  view_info.image = image;
+  view_info.viewType = VK_IMAGE_VIEW_TYPE_2D;
+  view_info.format = image_info.format;
+  view_info.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  VkImageView view = VK_NULL_HANDLE;
+  check(vkCreateImageView(vk, &view_info, nullptr, &view), "vkCreateImageView");
+  target.view = Owned<VkImageView>(vk, view, vkDestroyImageView);
+  target.render_pass = make_render_pass(vk, image_info.format);
   VkFramebufferCreateInfo framebuffer_info{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
-  framebuffer_info.renderPass = render_pass;
+  framebuffer_info.renderPass = target.render_pass.get();
   framebuffer_info.attachmentCount = 1;
   framebuffer_info.pAttachments = &view;
   framebuffer_info.width = extent.width;
@@ -340,51 +178,61 @@ Image render_image(const Spline& spline, const Figure& figure) {
   framebuffer_info.layers = 1;
   VkFramebuffer framebuffer = VK_NULL_HANDLE;
   check(vkCreateFramebuffer(vk, &framebuffer_info, nullptr, &framebuffer), "vkCreateFramebuffer");
-  cleanup.push([vk, framebuffer] { vkDestroyFramebuffer(vk, framebuffer, nullptr); });
+  target.framebuffer = Owned<VkFramebuffer>(vk, framebuffer, vkDestroyFramebuffer);
+  return target;
+}
 
+// The two pipelines of the figure (the curve's line strip, the overlay's and markers'
+// triangles) and their layout.
+struct Pipelines {
+  Owned<VkPipelineLayout> layout;
+  Owned<VkPipeline> line, triangles;
+};
+
+Pipelines make_pipelines(const PlotDevice& device, const Target& target, VkExtent2D extent, std::uint32_t stride,
+                         bool function_of_t) {
+  const VkDevice vk = device.device();
   const VkPushConstantRange push_range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(Draw)};
   VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   layout_info.pushConstantRangeCount = 1;
   layout_info.pPushConstantRanges = &push_range;
   VkPipelineLayout layout = VK_NULL_HANDLE;
   check(vkCreatePipelineLayout(vk, &layout_info, nullptr, &layout), "vkCreatePipelineLayout");
-  cleanup.push([vk, layout] { vkDestroyPipelineLayout(vk, layout, nullptr); });
-  const PipelineParts parts{shader(device, cleanup, plot_vert, sizeof plot_vert),
-                            shader(device, cleanup, plot_frag, sizeof plot_frag),
-                            layout,
-                            render_pass,
-                            extent,
-                            device.wide_lines ? 2.0f : 1.0f};
-  const bool function_of_t = figure.function_of_t;
-  const VkPipeline line = pipeline(device, cleanup, parts, VK_PRIMITIVE_TOPOLOGY_LINE_STRIP,
-                                   static_cast<std::uint32_t>(placement.stride),
-                                   function_of_t ? VK_FORMAT_R32_SFLOAT : VK_FORMAT_R32G32_SFLOAT);
-  const VkPipeline triangles =
-      pipeline(device, cleanup, parts, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, 8, VK_FORMAT_R32G32_SFLOAT);
+  Pipelines result;
+  result.layout = Owned<VkPipelineLayout>(vk, layout, vkDestroyPipelineLayout);
+  const Owned<VkShaderModule> vertex = device.shader(plot_vert, sizeof plot_vert);
+  const Owned<VkShaderModule> fragment = device.shader(plot_frag, sizeof plot_frag);
+  const PipelineParts parts{vertex.get(), fragment.get(), layout, target.render_pass.get(), extent,
+                            device.wide_lines() ? 2.0f : 1.0f};
+  result.line = pipeline(device, parts, VK_PRIMITIVE_TOPOLOGY_LINE_STRIP, stride,
+                         function_of_t ? VK_FORMAT_R32_SFLOAT : VK_FORMAT_R32G32_SFLOAT);
+  result.triangles = pipeline(device, parts, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, 8, VK_FORMAT_R32G32_SFLOAT);
+  return result;
+}
 
-  VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-  pool_info.queueFamilyIndex = device.family;
-  VkCommandPool pool = VK_NULL_HANDLE;
-  check(vkCreateCommandPool(vk, &pool_info, nullptr, &pool), "vkCreateCommandPool");
-  cleanup.push([vk, pool] { vkDestroyCommandPool(vk, pool, nullptr); });
-  VkCommandBufferAllocateInfo allocate{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  allocate.commandPool = pool;
-  allocate.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  allocate.commandBufferCount = 1;
-  VkCommandBuffer command = VK_NULL_HANDLE;
-  check(vkAllocateCommandBuffers(vk, &allocate, &command), "vkAllocateCommandBuffers");
-  VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  check(vkBeginCommandBuffer(command, &begin), "vkBeginCommandBuffer");
+// A host-visible vertex buffer holding `vertices`.
+HostBuffer vertex_buffer(const PlotDevice& device, const std::vector<std::array<float, 2>>& vertices) {
+  HostBuffer buffer = device.host_buffer(vertices.size() * 8, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  std::copy(vertices.begin(), vertices.end(), static_cast<std::array<float, 2>*>(buffer.mapped));
+  return buffer;
+}
 
-  // The compute shader fills the curve's vertices; the draw reads them as vertex input.
-  evaluator.record(command, {curve, 0, vulkan::Layout::std430, false}, figure.count, figure.t_begin, figure.t_end, 0,
-                   {}, {{}, vulkan::Barrier{VK_PIPELINE_STAGE_VERTEX_INPUT_BIT, VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT}});
+// What a figure's draw pass reads: the curve's samples and the overlay's and markers' triangles.
+struct Scene {
+  VkBuffer curve, overlay, markers;
+  std::uint32_t overlay_count, marker_count;
+};
+
+// Records the render pass: axes and labels in black, the curve in blue (data to pixels to NDC),
+// the markers in red over it; then the copy of the image into `readback`.
+void record_figure(VkCommandBuffer command, const Figure& figure, const Target& target, const Pipelines& pipelines,
+                   const Scene& scene, VkBuffer readback) {
+  const VkExtent2D extent{static_cast<std::uint32_t>(figure.width), static_cast<std::uint32_t>(figure.height)};
   VkClearValue white{};
   white.color = {{1, 1, 1, 1}};
   VkRenderPassBeginInfo pass_begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-  pass_begin.renderPass = render_pass;
-  pass_begin.framebuffer = framebuffer;
+  pass_begin.renderPass = target.render_pass.get();
+  pass_begin.framebuffer = target.framebuffer.get();
   pass_begin.renderArea = {{0, 0}, extent};
   pass_begin.clearValueCount = 1;
   pass_begin.pClearValues = &white;
@@ -392,15 +240,15 @@ Image render_image(const Spline& spline, const Figure& figure) {
   const float w = static_cast<float>(extent.width), h = static_cast<float>(extent.height);
   const Draw pixels_black{{2 / w, -1, 2 / h, -1}, {0, 0, 0, 1}, 0, 0, source_values};
   const VkDeviceSize zero = 0;
-  auto draw = [&](VkPipeline with, VkBuffer vertices, std::uint32_t count, const Draw& constants) {
+  auto draw = [&](const Owned<VkPipeline>& with, VkBuffer vertices, std::uint32_t count, const Draw& constants) {
     if (count == 0) return;
-    vkCmdBindPipeline(command, VK_PIPELINE_BIND_POINT_GRAPHICS, with);
-    vkCmdPushConstants(command, layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof constants,
-                       &constants);
+    vkCmdBindPipeline(command, VK_PIPELINE_BIND_POINT_GRAPHICS, with.get());
+    vkCmdPushConstants(command, pipelines.layout.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                       sizeof constants, &constants);
     vkCmdBindVertexBuffers(command, 0, 1, &vertices, &zero);
     vkCmdDraw(command, count, 1, 0, 0);
   };
-  draw(triangles, overlay_buffer, static_cast<std::uint32_t>(overlay.size()), pixels_black);
+  draw(pipelines.triangles, scene.overlay, scene.overlay_count, pixels_black);
   // Data to pixels: px = left + (x - x_min) kx, py = top + (y_max - y) ky; then to NDC.
   const double kx = (figure.right - figure.left) / (figure.x_max - figure.x_min);
   const double ky = (figure.bottom - figure.top) / (figure.y_max - figure.y_min);
@@ -409,37 +257,100 @@ Image render_image(const Spline& spline, const Figure& figure) {
                         {0.12f, 0.37f, 0.75f, 1},
                         static_cast<float>(figure.t_begin),
                         static_cast<float>((figure.t_end - figure.t_begin) / static_cast<double>(figure.count - 1)),
-                        function_of_t ? source_grid : source_values};
-  draw(line, curve, static_cast<std::uint32_t>(figure.count), curve_blue);
+                        figure.function_of_t ? source_grid : source_values};
+  draw(pipelines.line, scene.curve, static_cast<std::uint32_t>(figure.count), curve_blue);
   Draw markers_red = pixels_black;
   markers_red.color[0] = 0.82f;
   markers_red.color[1] = 0.19f;
   markers_red.color[2] = 0.13f;
-  draw(triangles, marker_buffer, static_cast<std::uint32_t>(markers.size()), markers_red);
+  draw(pipelines.triangles, scene.markers, scene.marker_count, markers_red);
   vkCmdEndRenderPass(command);
   const VkBufferImageCopy region{0, 0, 0, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1}, {0, 0, 0}, {extent.width, extent.height, 1}};
-  vkCmdCopyImageToBuffer(command, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback, 1, &region);
+  vkCmdCopyImageToBuffer(command, target.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback, 1, &region);
   VkMemoryBarrier to_host{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   to_host.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
   to_host.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
   vkCmdPipelineBarrier(command, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &to_host, 0, nullptr,
                        0, nullptr);
+}
+
+// Records `body` into a one-time command buffer, submits it on the device's queue and waits.
+template <typename Body>
+void submit_and_wait(const PlotDevice& device, Body&& body) {
+  const VkDevice vk = device.device();
+  VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  pool_info.queueFamilyIndex = device.family();
+  VkCommandPool pool_handle = VK_NULL_HANDLE;
+  check(vkCreateCommandPool(vk, &pool_info, nullptr, &pool_handle), "vkCreateCommandPool");
+  const Owned<VkCommandPool> pool(vk, pool_handle, vkDestroyCommandPool);
+  VkCommandBufferAllocateInfo allocate{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  allocate.commandPool = pool.get();
+  allocate.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  allocate.commandBufferCount = 1;
+  VkCommandBuffer command = VK_NULL_HANDLE;
+  check(vkAllocateCommandBuffers(vk, &allocate, &command), "vkAllocateCommandBuffers");
+  VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  check(vkBeginCommandBuffer(command, &begin), "vkBeginCommandBuffer");
+  body(command);
   check(vkEndCommandBuffer(command), "vkEndCommandBuffer");
   VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  VkFence fence = VK_NULL_HANDLE;
-  check(vkCreateFence(vk, &fence_info, nullptr, &fence), "vkCreateFence");
-  cleanup.push([vk, fence] { vkDestroyFence(vk, fence, nullptr); });
+  VkFence fence_handle = VK_NULL_HANDLE;
+  check(vkCreateFence(vk, &fence_info, nullptr, &fence_handle), "vkCreateFence");
+  const Owned<VkFence> fence(vk, fence_handle, vkDestroyFence);
   VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   submit.commandBufferCount = 1;
   submit.pCommandBuffers = &command;
-  check(vkQueueSubmit(device.queue, 1, &submit, fence), "vkQueueSubmit");
-  check(vkWaitForFences(vk, 1, &fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
-  Image result;
-  result.width = figure.width;
-  result.height = figure.height;
-  const auto* bytes = static_cast<const std::uint8_t*>(pixels);
-  result.rgba.assign(bytes, bytes + static_cast<std::size_t>(figure.width) * figure.height * 4);
-  return result;
+  check(vkQueueSubmit(device.queue(), 1, &submit, fence_handle), "vkQueueSubmit");
+  check(vkWaitForFences(vk, 1, &fence_handle, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+}
+
+void png_write(png_structp png, png_bytep data, png_size_t length) {
+  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), length);
+}
+
+}  // namespace
+
+PngPlot render_png_plot(const Spline& spline, const PointTable& table, std::size_t count) {
+  const PlotDevice device;  // first: destroyed after everything made on it
+  // The curve's samples, by the evaluator on the renderer's device, into the vertex buffer.
+  vulkan::Context context(vulkan::AdoptedDevice{vkGetInstanceProcAddr, device.instance(), device.physical(),
+                                                device.device(), device.family(), device.queue()});
+  vulkan::Evaluator evaluator(context, spline, vulkan::Precision::f32);
+  const vulkan::Placement placement =
+      evaluator.placement({VK_NULL_HANDLE, 0, vulkan::Layout::std430, false}, count);
+  const HostBuffer curve =
+      device.host_buffer(placement.end, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  const double a = spline.domain_begin(), b = spline.domain_end();
+  evaluator.evaluate_uniform_into(curve.buffer.get(), 0, count, a, b, 0, {}, vulkan::Layout::std430);
+  const auto* samples = static_cast<const float*>(curve.mapped);
+  const std::size_t stride = placement.stride / sizeof(float);
+  PngPlot plot;
+  plot.figure = make_figure(table, spline.dimension(), a, b, count,
+                            [&](std::size_t i, std::size_t k) { return double{samples[i * stride + k]}; });
+  const Figure& figure = plot.figure;
+
+  const VkExtent2D extent{static_cast<std::uint32_t>(figure.width), static_cast<std::uint32_t>(figure.height)};
+  const std::vector<std::array<float, 2>> overlay_vertices = overlay_triangles(figure);
+  const std::vector<std::array<float, 2>> marker_vertices = marker_triangles(figure);
+  const HostBuffer overlay = vertex_buffer(device, overlay_vertices);
+  const HostBuffer markers = vertex_buffer(device, marker_vertices);
+  const HostBuffer readback =
+      device.host_buffer(VkDeviceSize{extent.width} * extent.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  const Target target = make_target(device, extent);
+  const Pipelines pipelines =
+      make_pipelines(device, target, extent, static_cast<std::uint32_t>(placement.stride), figure.function_of_t);
+  const Scene scene{curve.buffer.get(), overlay.buffer.get(), markers.buffer.get(),
+                    static_cast<std::uint32_t>(overlay_vertices.size()),
+                    static_cast<std::uint32_t>(marker_vertices.size())};
+  submit_and_wait(device, [&](VkCommandBuffer command) {
+    record_figure(command, figure, target, pipelines, scene, readback.buffer.get());
+  });
+  plot.image.width = figure.width;
+  plot.image.height = figure.height;
+  const auto* bytes = static_cast<const std::uint8_t*>(readback.mapped);
+  plot.image.rgba.assign(bytes, bytes + static_cast<std::size_t>(figure.width) * figure.height * 4);
+  return plot;
 }
 
 std::string encode_png(const Image& image) {

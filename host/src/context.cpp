@@ -233,72 +233,71 @@ std::string api_version_text(std::uint32_t version) {
 
 std::vector<DeviceInfo> Context::list_devices(const ContextOptions& options) {
   load_loader(options.loader);
-  VkInstance instance = create_instance(false, nullptr, nullptr);
+  const VkInstance created = create_instance(false, nullptr, nullptr);  // loads vkDestroyInstance
+  const OwnedRoot<VkInstance> instance(created, vkDestroyInstance);
+  const std::vector<VkPhysicalDevice> devices = physical_devices(instance.get());
   std::vector<DeviceInfo> infos;
-  try {
-    const std::vector<VkPhysicalDevice> devices = physical_devices(instance);
-    for (std::uint32_t i = 0; i < devices.size(); ++i) infos.push_back(describe(devices[i], i));
-  } catch (...) {
-    vkDestroyInstance(instance, nullptr);
-    throw;
-  }
-  vkDestroyInstance(instance, nullptr);
+  for (std::uint32_t i = 0; i < devices.size(); ++i) infos.push_back(describe(devices[i], i));
   return infos;
 }
 
 Context::Context(const ContextOptions& options) {
   load_loader(options.loader);
-  if (options.validation) message_sink_ = new std::function<void(Severity, std::string_view)>(options.on_message);
+  if (options.validation) message_sink_ = std::make_unique<MessageSink>(options.on_message);
   VkDebugUtilsMessengerCreateInfoEXT messenger_info{};
-  try {
-    instance_ = create_instance(options.validation, message_sink_, &messenger_info);
-    // volk's instance-level pointers are global, and the next instance anyone creates reloads
-    // them: keep our own for what this context calls after construction.
-    destroy_instance_ = reinterpret_cast<PFN_vkDestroyInstance>(vkGetInstanceProcAddr(instance_, "vkDestroyInstance"));
-    destroy_messenger_ = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
-        vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
-    if (options.validation) {
-      check(vkCreateDebugUtilsMessengerEXT(instance_, &messenger_info, nullptr, &messenger_),
-            "vkCreateDebugUtilsMessengerEXT");
-    }
-    const std::vector<VkPhysicalDevice> devices = physical_devices(instance_);
-    std::vector<DeviceInfo> infos;
-    for (std::uint32_t i = 0; i < devices.size(); ++i) infos.push_back(describe(devices[i], i));
-    const std::size_t chosen = choose(infos, options.device);
-    physical_device_ = devices[chosen];
-    info_ = infos[chosen];
-    vkGetPhysicalDeviceMemoryProperties(physical_device_, &memory_);
-
-    std::uint32_t family_count = 0;
-    vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &family_count, nullptr);
-    std::vector<VkQueueFamilyProperties> families(family_count);
-    vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &family_count, families.data());
-    const auto compute = std::find_if(families.begin(), families.end(), [](const VkQueueFamilyProperties& f) {
-      return (f.queueFlags & VK_QUEUE_COMPUTE_BIT) != 0;
-    });
-    if (compute == families.end()) {
-      throw VulkanError(Failure::unsupported, "Vulkan device '" + info_.name + "' has no compute queue");
-    }
-    queue_family_ = static_cast<std::uint32_t>(compute - families.begin());
-    const float priority = 1.0f;
-    VkDeviceQueueCreateInfo queue_info{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
-    queue_info.queueFamilyIndex = queue_family_;
-    queue_info.queueCount = 1;
-    queue_info.pQueuePriorities = &priority;
-    VkPhysicalDeviceFeatures features{};
-    features.shaderFloat64 = info_.float64 ? VK_TRUE : VK_FALSE;
-    VkDeviceCreateInfo device_info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
-    device_info.queueCreateInfoCount = 1;
-    device_info.pQueueCreateInfos = &queue_info;
-    device_info.pEnabledFeatures = &features;
-    check(vkCreateDevice(physical_device_, &device_info, nullptr, &device_), "vkCreateDevice");
-    table_ = std::make_unique<VolkDeviceTable>();
-    volkLoadDeviceTable(table_.get(), device_);
-    table_->vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
-  } catch (...) {
-    release();
-    throw;
+  instance_ = create_instance(options.validation, message_sink_.get(), &messenger_info);
+  // volk's instance-level pointers are global, and the next instance anyone creates reloads
+  // them: the owners keep this instance's own.
+  owned_instance_ = OwnedRoot<VkInstance>(
+      instance_, reinterpret_cast<PFN_vkDestroyInstance>(vkGetInstanceProcAddr(instance_, "vkDestroyInstance")));
+  if (options.validation) {
+    VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+    check(vkCreateDebugUtilsMessengerEXT(instance_, &messenger_info, nullptr, &messenger),
+          "vkCreateDebugUtilsMessengerEXT");
+    messenger_ = Owned<VkDebugUtilsMessengerEXT, VkInstance>(
+        instance_, messenger,
+        reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT")));
   }
+  const std::vector<VkPhysicalDevice> devices = physical_devices(instance_);
+  std::vector<DeviceInfo> infos;
+  for (std::uint32_t i = 0; i < devices.size(); ++i) infos.push_back(describe(devices[i], i));
+  const std::size_t chosen = choose(infos, options.device);
+  physical_device_ = devices[chosen];
+  info_ = infos[chosen];
+  vkGetPhysicalDeviceMemoryProperties(physical_device_, &memory_);
+  create_device();
+}
+
+// The device with one compute queue, its function table, and the queue.
+void Context::create_device() {
+  std::uint32_t family_count = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &family_count, nullptr);
+  std::vector<VkQueueFamilyProperties> families(family_count);
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &family_count, families.data());
+  const auto compute = std::find_if(families.begin(), families.end(), [](const VkQueueFamilyProperties& f) {
+    return (f.queueFlags & VK_QUEUE_COMPUTE_BIT) != 0;
+  });
+  if (compute == families.end()) {
+    throw VulkanError(Failure::unsupported, "Vulkan device '" + info_.name + "' has no compute queue");
+  }
+  queue_family_ = static_cast<std::uint32_t>(compute - families.begin());
+  const float priority = 1.0f;
+  VkDeviceQueueCreateInfo queue_info{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+  queue_info.queueFamilyIndex = queue_family_;
+  queue_info.queueCount = 1;
+  queue_info.pQueuePriorities = &priority;
+  VkPhysicalDeviceFeatures features{};
+  features.shaderFloat64 = info_.float64 ? VK_TRUE : VK_FALSE;
+  VkDeviceCreateInfo device_info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+  device_info.queueCreateInfoCount = 1;
+  device_info.pQueueCreateInfos = &queue_info;
+  device_info.pEnabledFeatures = &features;
+  table_ = std::make_unique<VolkDeviceTable>();
+  check(vkCreateDevice(physical_device_, &device_info, nullptr, &device_), "vkCreateDevice");
+  volkLoadDeviceTable(table_.get(), device_);
+  owned_device_ = OwnedRoot<VkDevice>(device_, table_->vkDestroyDevice, table_->vkDeviceWaitIdle);
+  table_->vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
 }
 
 Context::Context(const AdoptedDevice& adopted) : adopted_(true) {
@@ -333,45 +332,8 @@ Context::Context(const AdoptedDevice& adopted) : adopted_(true) {
   volkLoadDeviceTable(table_.get(), device_);
 }
 
-Context::Context(Context&& other) noexcept
-    : instance_(std::exchange(other.instance_, VK_NULL_HANDLE)),
-      messenger_(std::exchange(other.messenger_, VK_NULL_HANDLE)),
-      destroy_instance_(other.destroy_instance_),
-      destroy_messenger_(other.destroy_messenger_),
-      message_sink_(std::exchange(other.message_sink_, nullptr)),
-      physical_device_(other.physical_device_),
-      device_(std::exchange(other.device_, VK_NULL_HANDLE)),
-      queue_(other.queue_),
-      queue_family_(other.queue_family_),
-      table_(std::move(other.table_)),
-      adopted_(other.adopted_),
-      memory_(other.memory_),
-      info_(std::move(other.info_)) {}
-
-Context::~Context() { release(); }
-
-void Context::release() noexcept {
-  if (adopted_) {  // the renderer's: nothing to destroy
-    device_ = VK_NULL_HANDLE;
-    instance_ = VK_NULL_HANDLE;
-    return;
-  }
-  if (device_ != VK_NULL_HANDLE) {
-    table_->vkDeviceWaitIdle(device_);
-    table_->vkDestroyDevice(device_, nullptr);
-    device_ = VK_NULL_HANDLE;
-  }
-  if (messenger_ != VK_NULL_HANDLE) {
-    destroy_messenger_(instance_, messenger_, nullptr);
-    messenger_ = VK_NULL_HANDLE;
-  }
-  if (instance_ != VK_NULL_HANDLE) {
-    destroy_instance_(instance_, nullptr);
-    instance_ = VK_NULL_HANDLE;
-  }
-  delete message_sink_;
-  message_sink_ = nullptr;
-}
+Context::Context(Context&& other) noexcept = default;
+Context::~Context() = default;
 
 std::uint32_t Context::memory_type(std::uint32_t allowed, VkMemoryPropertyFlags required,
                                    VkMemoryPropertyFlags preferred) const {

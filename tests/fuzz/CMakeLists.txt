@@ -11,7 +11,7 @@ foreach(target ${fuzz_targets})
   else()
     add_executable(fuzz_${target} fuzz_${target}.cpp replay_main.cpp)
   endif()
-  target_link_libraries(fuzz_${target} PRIVATE bspline::core bspline_cli_lib bspline::warnings)
+  target_link_libraries(fuzz_${target} PRIVATE bspline::core bspline_cli_lib bspline_warnings)
   add_test(NAME fuzz_replay.${target}
            COMMAND fuzz_${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
 endforeach()

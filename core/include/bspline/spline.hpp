@@ -26,6 +26,21 @@ enum class Extrapolation {
 // Extrapolation::error, shared by every evaluator.
 void require_inside(std::span<const double> t, double a, double b);
 
+// What a request to sample a spline is checked against: its domain [t_0, t_m] and whether it
+// is periodic.
+struct SamplingDomain {
+  double begin = 0, end = 1;
+  bool periodic = false;
+};
+
+// The one check of a sampling request, shared by the CPU and the Vulkan evaluators: derivative
+// order >= 0, periodic extrapolation only of a periodic spline, and under Extrapolation::error
+// every t inside the domain (t: the samples, or the two ends of a grid). Returns the mode,
+// `mode` or the domain's default. Throws Error(parameter), or Error(domain) naming the first t
+// outside (or NaN) and its index.
+Extrapolation check_sampling(const SamplingDomain& domain, int order, std::optional<Extrapolation> mode,
+                             std::span<const double> t);
+
 // Parses "extend" | "clamp" | "nan" | "error" | "periodic"; throws Error(parameter) otherwise.
 Extrapolation parse_extrapolation(std::string_view name);
 std::string_view to_string(Extrapolation mode);
@@ -67,6 +82,7 @@ class Spline {
   Extrapolation default_extrapolation() const noexcept {
     return periodic() ? Extrapolation::periodic : Extrapolation::extend;
   }
+  SamplingDomain sampling_domain() const noexcept { return {domain_begin(), domain_end(), periodic()}; }
 
   // Writes d^order f / dt^order at every t into out (t.size() rows of dimension() values,
   // row-major). Orders above the degree give 0. A periodic spline at t_m takes its value at t_0. Any order of t; sorted

@@ -7,15 +7,13 @@
 #include <vulkan/vulkan.h>
 
 #include <cstddef>
-#include <map>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <span>
-#include <tuple>
 #include <vector>
 
 #include "bspline/spline.hpp"
-#include "bspline/vulkan/buffer.hpp"
 #include "bspline/vulkan/context.hpp"
 #include "bspline/vulkan/evaluator.hpp"
 
@@ -45,29 +43,18 @@ class Batch;
 class BatchPlan {
  public:
   BatchPlan(BatchPlan&&) noexcept;
-  BatchPlan& operator=(BatchPlan&&) = delete;
-  BatchPlan(const BatchPlan&) = delete;
-  BatchPlan& operator=(const BatchPlan&) = delete;
+  BatchPlan& operator=(BatchPlan&&) noexcept;
   ~BatchPlan();
 
   // Offsets relative to the target's offset (add it for absolute positions).
-  const BatchPlacement& placement() const noexcept { return placement_; }
-  std::size_t samples() const noexcept { return samples_; }
+  const BatchPlacement& placement() const noexcept;
+  std::size_t samples() const noexcept;
 
  private:
   friend class Batch;
-  BatchPlan() = default;
-  Batch* batch_ = nullptr;
-  Buffer ints_, reals_;
-  BatchPlacement placement_;
-  std::size_t samples_ = 0;
-  int order_ = 0;
-  bool tangents_ = false;
-  std::int32_t extrapolation_ = -1;  // every curve's mode where they share one, else -1
-  std::size_t intervals_ = 0;        // of all curves
-  std::int32_t lanes_ = 1;           // the shader's LANES for this plan
-  std::size_t dispatch_samples_ = 0;  // samples_ with each curve's first sample aligned to a run
-  std::map<std::tuple<VkBuffer, VkDeviceSize, VkDeviceSize>, VkDescriptorSet> sets_;
+  struct State;
+  explicit BatchPlan(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
 };
 
 class Batch {
@@ -75,18 +62,18 @@ class Batch {
   // Uploads every spline (knots and coefficients into two shared buffers). Throws as
   // Evaluator's constructor does, and Error(parameter) for an empty batch.
   Batch(const Context& context, std::span<const Spline> splines, Precision precision, EvaluatorOptions options = {});
-  Batch(Batch&&) = delete;  // plans point to it
-  Batch(const Batch&) = delete;
-  Batch& operator=(const Batch&) = delete;
+  Batch(Batch&&) noexcept;
+  Batch& operator=(Batch&&) noexcept;
   ~Batch();
 
-  std::size_t size() const noexcept { return curves_.size(); }
+  std::size_t size() const noexcept;
 
   // One request per spline, in the splines' order. Layout as for Evaluator::record (each
   // curve's block starts aligned to its stride); tangents only with order 0. Throws
   // Error(parameter) for a wrong number of requests, a mode the curve cannot take (periodic on
   // an open curve), tangents with order != 0, or more samples or bytes than one dispatch can
-  // take; Error(domain) under Extrapolation::error for a range outside a curve's domain.
+  // take; Error(domain) under Extrapolation::error for a range outside a curve's domain. The
+  // messages of one curve's problems start "curve <index>: ".
   BatchPlan plan(std::span<const CurveRequest> requests, Layout layout = Layout::std430, bool tangents = false,
                  int order = 0, std::optional<Extrapolation> mode = {});
 
@@ -109,35 +96,12 @@ class Batch {
 
   double pipeline_seconds() const noexcept;
   // The samples one invocation evaluates (EvaluatorOptions::samples_per_invocation, resolved).
-  std::uint32_t samples_per_invocation() const noexcept { return options_.samples_per_invocation; }
+  std::uint32_t samples_per_invocation() const noexcept;
 
  private:
-  friend class BatchPlan;
-  struct Curve {
-    int degree;
-    std::size_t dimension, intervals, knot_base, coefficient_base;
-    double domain_a, domain_b;
-    bool periodic;
-  };
-  void release() noexcept;
-
-  const Context* context_;
-  Precision precision_;
-  EvaluatorOptions options_;
-  std::size_t real_size_;
-  std::vector<Curve> curves_;
-  int max_degree_ = 1;
-  std::size_t max_dimension_ = 1;
-  bool one_degree_ = true, one_dimension_ = true, any_periodic_ = false;
-  Buffer knots_, coefficients_;
-  std::unique_ptr<detail::Kernel> kernel_;
-  std::vector<VkDescriptorSet> spare_sets_;
-  // evaluate(): the output, a command buffer and a fence, reused.
-  Buffer output_;
-  VkCommandPool command_pool_ = VK_NULL_HANDLE;
-  VkCommandBuffer command_ = VK_NULL_HANDLE;
-  VkFence fence_ = VK_NULL_HANDLE;
-  std::vector<BatchPlan*> plans_;  // alive, so forget() reaches their sets
+  friend struct BatchPlan::State;  // a plan points to its batch
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace bspline::vulkan

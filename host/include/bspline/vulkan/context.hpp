@@ -18,6 +18,8 @@
 #include <string_view>
 #include <vector>
 
+#include "bspline/vulkan/owned.hpp"
+
 struct VolkDeviceTable;  // volk's device function table (host/src only)
 
 namespace bspline::vulkan {
@@ -109,7 +111,7 @@ class Context {
   Context& operator=(Context&&) = delete;
   Context(const Context&) = delete;
   Context& operator=(const Context&) = delete;
-  ~Context();
+  ~Context();  // waits for the device to be idle before destroying it
 
   // Every device the loader reports (creates and destroys an instance of its own).
   static std::vector<DeviceInfo> list_devices(const ContextOptions& options = {});
@@ -131,18 +133,20 @@ class Context {
                             VkMemoryPropertyFlags preferred) const;
 
  private:
-  void release() noexcept;
-
+  void create_device();
+  using MessageSink = std::function<void(Severity, std::string_view)>;
+  // Destroyed in reverse: the device, the messenger, the instance, then the sink the messenger
+  // calls. The owners are empty for what is adopted.
+  std::unique_ptr<MessageSink> message_sink_;
+  OwnedRoot<VkInstance> owned_instance_;
+  Owned<VkDebugUtilsMessengerEXT, VkInstance> messenger_;
+  std::unique_ptr<VolkDeviceTable> table_;
+  OwnedRoot<VkDevice> owned_device_;
   VkInstance instance_ = VK_NULL_HANDLE;
-  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
-  PFN_vkDestroyInstance destroy_instance_ = nullptr;
-  PFN_vkDestroyDebugUtilsMessengerEXT destroy_messenger_ = nullptr;
-  std::function<void(Severity, std::string_view)>* message_sink_ = nullptr;  // owned, stable address
   VkPhysicalDevice physical_device_ = VK_NULL_HANDLE;
   VkDevice device_ = VK_NULL_HANDLE;
   VkQueue queue_ = VK_NULL_HANDLE;
   std::uint32_t queue_family_ = 0;
-  std::unique_ptr<VolkDeviceTable> table_;
   bool adopted_ = false;
   VkPhysicalDeviceMemoryProperties memory_{};
   DeviceInfo info_;

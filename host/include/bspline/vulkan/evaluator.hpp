@@ -8,26 +8,19 @@
 #include <vulkan/vulkan.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
-#include <map>
 #include <memory>
 #include <optional>
 #include <span>
-#include <tuple>
 #include <vector>
 
-#include "bspline/detail/memory.hpp"
 #include "bspline/spline.hpp"
-#include "bspline/vulkan/buffer.hpp"
 #include "bspline/vulkan/context.hpp"
 
 namespace bspline::vulkan {
 
 enum class Precision { f32, f64 };
-
-// The shader a job runs: the evaluation, or (for benchmarks) one that only writes as many
-// values, the device's write bound.
-enum class Kernel { evaluate, write_only };
 
 struct EvaluatorOptions {
   std::size_t chunk_samples = 0;      // 0: as large as the limits and `chunk_bytes` allow
@@ -35,10 +28,6 @@ struct EvaluatorOptions {
   std::uint32_t workgroup_size = 64;
   // Consecutive samples one invocation evaluates; 0: 512 on CPU devices (lavapipe), 32 elsewhere.
   std::uint32_t samples_per_invocation = 0;
-  Kernel kernel = Kernel::evaluate;
-  // Output through a device-local buffer and a staging copy even where device-local memory is
-  // host-visible (as on discrete GPUs without it; lets lavapipe test that path).
-  bool force_staging = false;
 };
 
 // Receives consecutive chunks, in order: the index of the chunk's first sample and its values
@@ -53,7 +42,6 @@ struct EvaluatorStats {
   double first_chunk_seconds = 0;  // from the last job's start to its first chunk delivered
   std::size_t chunks = 0;          // in the last job
   std::size_t memory_retries = 0;  // chunk sizes halved because the device ran out of memory
-  bool vec4_blocks = false;        // the last job stored vec4 blocks (dense d = 1 on CPU devices)
 };
 
 // How samples lie in a device buffer written by record() (and by Batch):
@@ -97,9 +85,7 @@ struct RecordBarriers {
 };
 
 namespace detail {
-class Kernel;
-struct JobConstants;
-struct Specialization;
+struct TestingAccess;  // tests' and benchmarks' knobs (host/testing), not part of the API
 }  // namespace detail
 
 class Evaluator {
@@ -108,9 +94,7 @@ class Evaluator {
   // shaderFloat64, and VulkanError for any failed Vulkan call.
   Evaluator(const Context& context, const Spline& spline, Precision precision, EvaluatorOptions options = {});
   Evaluator(Evaluator&&) noexcept;
-  Evaluator& operator=(Evaluator&&) = delete;
-  Evaluator(const Evaluator&) = delete;
-  Evaluator& operator=(const Evaluator&) = delete;
+  Evaluator& operator=(Evaluator&&) noexcept;
   ~Evaluator();
 
   // d^order f / dt^order at `count` samples a + i (b - a) / (count - 1) (numpy.linspace's rule,
@@ -145,55 +129,19 @@ class Evaluator {
   void evaluate_uniform_into(VkBuffer buffer, VkDeviceSize offset, std::size_t count, double a, double b, int order = 0,
                              std::optional<Extrapolation> mode = {}, Layout layout = Layout::packed);
 
-  std::size_t chunk_samples() const noexcept { return chunk_samples_; }
+  // The most samples one chunk (and one record()) takes.
+  std::size_t chunk_samples() const noexcept;
   // The samples one invocation evaluates (EvaluatorOptions::samples_per_invocation, resolved).
-  std::uint32_t samples_per_invocation() const noexcept { return options_.samples_per_invocation; }
-  Precision precision() const noexcept { return precision_; }
-  std::size_t dimension() const noexcept { return dimension_; }
-  const EvaluatorStats& stats() const noexcept { return stats_; }
+  std::uint32_t samples_per_invocation() const noexcept;
+  Precision precision() const noexcept;
+  std::size_t dimension() const noexcept;
+  const EvaluatorStats& stats() const noexcept;
 
  private:
-  struct Slot;
-  struct Job;
-  // The caller's sink: one of the two.
-  struct Sink {
-    const SampleSink* doubles = nullptr;
-    const FloatSampleSink* floats = nullptr;
-  };
-  void release() noexcept;
-  void run(const Job& job, std::span<const double> positions, const Sink& sink);
-  void record_and_submit(Slot& slot, const Job& job, std::size_t first, std::size_t count,
-                         std::span<const double> positions);
-  void deliver(Slot& slot, const Sink& sink);
-  Job make_job(double a, double b, std::size_t total, bool explicit_positions, int order,
-               std::optional<Extrapolation> mode) const;
-  // make_job for evaluate_at, with its check of Extrapolation::error.
-  Job explicit_job(std::span<const double> t, int order, std::optional<Extrapolation> mode) const;
-  detail::JobConstants job_constants(const Job& job) const;
-  detail::Specialization specialization(const Job& job, bool tangents, std::uint32_t output_base,
-                                        std::uint32_t stride) const;
-
-  const Context* context_;
-  Precision precision_;
-  EvaluatorOptions options_;
-  int degree_;
-  std::size_t dimension_;
-  std::size_t intervals_;
-  double domain_a_, domain_b_;
-  bool periodic_;
-  Extrapolation default_mode_;
-  std::size_t real_size_;
-  std::size_t chunk_samples_ = 0;
-  Buffer knots_, coefficients_;
-  std::unique_ptr<detail::Kernel> kernel_;
-  VkCommandPool command_pool_ = VK_NULL_HANDLE;
-  std::vector<std::unique_ptr<Slot>> slots_;
-  std::map<std::tuple<VkBuffer, VkDeviceSize, VkDeviceSize>, VkDescriptorSet> target_sets_;
-  std::vector<VkDescriptorSet> spare_sets_;    // from forget(), rewritten before reuse
-  // A chunk's values converted for the sink, where its precision is not the device's (huge pages).
-  bspline::detail::Vector<double> as_doubles_;
-  bspline::detail::Vector<float> as_floats_;
-  EvaluatorStats stats_;
+  friend struct detail::TestingAccess;
+  struct Impl;
+  explicit Evaluator(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace bspline::vulkan

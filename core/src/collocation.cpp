@@ -1,0 +1,156 @@
+#include "collocation.hpp"
+
+namespace bspline::collocation {
+
+Problem make_problem(const Points& points, int degree, const Boundary& boundary) {
+  const Validated checked = validate_interpolation(points, degree, boundary);
+  Problem problem{points, checked, degree, boundary.kind == Boundary::Kind::periodic, {}, {}};
+  for (EndCondition& c : resolve_conditions(boundary, degree, points.dimension)) {
+    (c.end == End::left ? problem.left : problem.right).push_back(std::move(c));
+  }
+  return problem;
+}
+
+void require_resolvable_knots(const Problem& problem, std::span<const double> knots) {
+  const auto& t = problem.points.t;
+  if (!std::isfinite(knots.front()) || !std::isfinite(knots.back())) {
+    throw Error(ErrorKind::data, "the knots beyond the ends of t overflow (" + format_number(knots.front()) + ", " +
+                                     format_number(knots.back()) +
+                                     "): t lies too close to the largest double for this degree");
+  }
+  // The interior knots are t itself, whose gaps validation has seen; the n + 1 knots at each
+  // end are the extension.
+  const std::size_t end = static_cast<std::size_t>(problem.degree) + 1;
+  const double least = std::numeric_limits<double>::min();
+  if (problem.checked.normal_gaps ? gaps_at_least(knots.first(end), least) && gaps_at_least(knots.last(end), least)
+                                  : gaps_at_least(knots, least)) {
+    return;
+  }
+  for (std::size_t j = 1; j < knots.size(); ++j) {
+    if (knots[j] - knots[j - 1] >= std::numeric_limits<double>::min()) continue;
+    // The interior knots are t itself: a gap of t's own is what the message names first.
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      if (t[i] - t[i - 1] >= std::numeric_limits<double>::min()) continue;
+      throw Error(ErrorKind::data,
+                  "t[" + std::to_string(i) + "] - t[" + std::to_string(i - 1) +
+                      "] = " + format_number(t[i] - t[i - 1]) +
+                      " is below the smallest normal double (2.2e-308): the basis would divide by it",
+                  i);
+    }
+    throw Error(ErrorKind::data, std::string(problem.periodic ? "the periodic extension of t by its period "
+                                                              : "the extension of t beyond its ends by ") +
+                                     format_number(problem.periodic ? t.back() - t.front() : t[1] - t[0]) +
+                                     " merges two knots near " + format_number(knots[j]) +
+                                     " in double precision (the intervals of t are too small for its magnitude)");
+  }
+}
+
+detail::Vector<double> problem_knots(const Problem& problem) {
+  detail::Vector<double> knots(knot_count(problem.intervals(), problem.degree));
+  fill_knots(problem.points.t, problem.degree, problem.periodic, knots);
+  require_resolvable_knots(problem, knots);
+  return knots;
+}
+
+CollocationSystem build_system(const Problem& problem) {
+  const int n = problem.degree;
+  const std::size_t d = problem.points.dimension;
+  const std::size_t size = problem.size();
+  int lower = periodic_shift(n);
+  int upper = n - 1 - lower;
+  if (!problem.periodic) {
+    lower = upper = 0;
+    const OpenRowColumns columns(problem);
+    for (std::size_t r = 0; r < size; ++r) {
+      const ColumnRange range = columns(r);
+      lower = std::max(lower, static_cast<int>(r - range.first));
+      upper = std::max(upper, static_cast<int>(range.last) - static_cast<int>(r));
+    }
+  }
+  CollocationSystem system{problem_knots(problem), BandedMatrix(size, lower, upper, problem.periodic),
+                           detail::Vector<double>(size * d),
+                           problem.periodic ? static_cast<std::size_t>(periodic_shift(n)) : 0};
+  with_fixed_degree(n, [&]<int Degree>() {
+    const int degree = Degree > 0 ? Degree : n;
+    std::span<double> rhs(system.rhs);
+    if (!problem.periodic) {
+      OpenRows<Degree> rows(problem, system.knots);
+      std::array<double, 2 * max_degree + 2> entries;
+      for (std::size_t r = 0; r < size; ++r) {
+        const ColumnRange range = rows.columns(r);
+        entries.fill(0.0);
+        rows.fill(r, entries, rhs.subspan(r * d, d));
+        for (std::size_t c = range.first; c <= range.last; ++c) {
+          system.matrix.at(r, static_cast<int>(c) - static_cast<int>(r)) = entries[c - range.first];
+        }
+      }
+      return;
+    }
+    // Periodic: N[k] multiplies unknown (row + k - s) mod m, the row's band offset k - s.
+    RowBasis<Degree> basis(problem, system.knots);
+    std::array<double, max_degree + 1> N;
+    for (std::size_t r = 0; r < size; ++r) {
+      const Row row = basis.compute(r, N);
+      for (int k = 0; k <= degree; ++k) {
+        if (N[static_cast<std::size_t>(k)] == 0.0) continue;
+        const int offset = k - periodic_shift(degree);
+        if (offset < -lower || offset > upper) throw overflow_error(r, row.t);
+        system.matrix.at(r, offset) = N[static_cast<std::size_t>(k)];
+      }
+      std::copy_n(row.target, d, rhs.data() + r * d);
+    }
+  });
+  return system;
+}
+
+void unknowns_to_coefficients(const Problem& problem, std::span<const double> x, detail::Vector<double>& c) {
+  const std::size_t d = problem.points.dimension;
+  const std::size_t m = problem.intervals();
+  const auto n = static_cast<std::size_t>(problem.degree);
+  const auto s = static_cast<std::size_t>(periodic_shift(problem.degree));
+  c.resize((m + n) * d);
+  for (std::size_t q = 0; q < m; ++q) std::copy_n(x.data() + q * d, d, c.data() + (q + s) % m * d);
+  for (std::size_t k = 0; k < n; ++k) std::copy_n(c.data() + (m + k) % m * d, d, c.data() + (m + k) * d);
+}
+
+double residual(const Problem& problem, std::span<const double> knots, std::span<const double> c,
+                std::span<double> residual, bool include_points) {
+  const int n = problem.degree;
+  const std::size_t d = problem.points.dimension;
+  const double largest_p =  // the scale of the point rows, if visited
+      include_points ? problem.checked.point_scale : std::numeric_limits<double>::min();
+  double worst = 0.0;
+  std::array<double, max_degree + 1> N;
+  for_each_row(
+      problem,
+      [&](std::size_t row, const Row& r) {
+        basis_functions(knots, n, r.span, r.t, r.order, N);
+        const double* cj = c.data() + (r.span - static_cast<std::size_t>(n)) * d;
+        for (std::size_t k = 0; k < d; ++k) {
+          double value = 0.0;
+          double magnitude = std::abs(r.target[k]);
+          for (std::size_t q = 0; q <= static_cast<std::size_t>(n); ++q) {
+            value += N[q] * cj[q * d + k];
+            magnitude += std::abs(N[q] * cj[q * d + k]);
+          }
+          const double miss = r.target[k] - value;
+          if (!residual.empty()) residual[row * d + k] = miss;
+          const double scale = r.order == 0 ? largest_p : std::max(magnitude, std::numeric_limits<double>::min());
+          const double relative = std::abs(miss) / scale;
+          worst = std::isnan(relative) || std::isnan(worst) ? std::numeric_limits<double>::quiet_NaN()
+                                                            : std::max(worst, relative);
+        }
+      },
+      include_points);
+  return worst;
+}
+
+}  // namespace bspline::collocation
+
+namespace bspline {
+
+CollocationSystem assemble(const Points& points, int degree, const Boundary& boundary) {
+  return collocation::build_system(collocation::make_problem(points, degree, boundary));
+}
+
+}  // namespace bspline

@@ -1,0 +1,227 @@
+// The collocation system of seed step 4: the problem after validation, its rows in system
+// order (end conditions and points), the open system's rows as the banded elimination takes
+// them, the periodic unknowns' mapping to coefficients, and the residual d - A c. Internal to
+// the core: interpolate() assembles and solves through it.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "array_scan.hpp"
+#include "bspline/basis.hpp"
+#include "bspline/error.hpp"
+#include "bspline/knots.hpp"
+#include "reciprocal_table.hpp"
+#include "validate_points.hpp"
+#include "bspline/interpolate.hpp"
+
+namespace bspline::collocation {
+
+// The problem after validation: the points, the degree, and the end conditions split by end.
+struct Problem {
+  Points points;
+  Validated checked;
+  int degree;
+  bool periodic;
+  std::vector<EndCondition> left, right;
+
+  std::size_t intervals() const { return points.t.size() - 1; }
+  std::size_t size() const { return periodic ? intervals() : intervals() + static_cast<std::size_t>(degree); }
+};
+
+Problem make_problem(const Points& points, int degree, const Boundary& boundary);
+
+// Periodic unknowns are shifted by s so that the band [N_i .. N_{i+n-1}] of row i is centred.
+inline int periodic_shift(int degree) { return (degree - 1) / 2; }
+
+// Every knot interval must be at least the smallest normal double, so that the basis
+// reciprocals 1 / (l_{j+1} - l_j) stay finite. t is strictly increasing, but its gaps may be
+// subnormal, and the periodic extension t_k + (t_m - t_0) may round two knots together.
+void require_resolvable_knots(const Problem& problem, std::span<const double> knots);
+
+// One row of A c = d: the derivative `order` of the basis at t on knot span `span` (coefficients
+// span-n .. span) equals `target` (one value per dimension).
+struct Row {
+  std::size_t span;
+  double t;
+  int order;
+  const double* target;
+};
+
+// Row r in system order: open systems the left conditions, the m + 1 points, the right
+// conditions (seed step 4); periodic systems the points t_0 .. t_{m-1} (t_m repeats t_0).
+inline Row row_at(const Problem& problem, std::size_t r) {
+  const std::size_t m = problem.intervals();
+  const auto n = static_cast<std::size_t>(problem.degree);
+  const std::size_t a = problem.left.size();
+  const std::size_t point_rows = problem.periodic ? m : m + 1;
+  if (r < a) return Row{n, problem.points.t[0], problem.left[r].order, problem.left[r].value.data()};
+  if (r < a + point_rows) {
+    const std::size_t i = r - a;
+    return Row{i < m ? i + n : m + n - 1, problem.points.t[i], 0,
+               problem.points.values.data() + i * problem.points.dimension};
+  }
+  const EndCondition& c = problem.right[r - a - point_rows];
+  return Row{m + n - 1, problem.points.t[m], c.order, c.value.data()};
+}
+
+// Visits the rows in system order (the point rows only if include_points).
+template <typename Visit>
+void for_each_row(const Problem& problem, Visit&& visit, bool include_points = true) {
+  const std::size_t a = problem.left.size();
+  const std::size_t points_end = problem.size() - problem.right.size();
+  for (std::size_t r = 0; r < problem.size(); ++r) {
+    if (!include_points && r == a) r = points_end;  // straight to the right conditions
+    if (r == problem.size()) break;
+    visit(r, row_at(problem, r));
+  }
+}
+
+// Where the nonzeros of an open system's rows may lie: a left row of order k < n holds columns
+// 0 .. n-1 (order n: 0 .. n); point row a + i columns i .. i+n-1 (N_{i+n} vanishes at its own
+// first knot t_i, and N_{m-1} at t_m); a right row m .. m+n-1 (order n: m-1 .. m+n-1). First
+// columns are lowered to those of any later row, so that they never decrease.
+class OpenRowColumns {
+ public:
+  explicit OpenRowColumns(const Problem& problem)
+      : a_(problem.left.size()), m_(problem.intervals()), n_(static_cast<std::size_t>(problem.degree)) {
+    for (std::size_t r = 0; r < a_; ++r) left_[r] = {0, problem.left[r].order < problem.degree ? n_ - 1 : n_};
+    bottom_first_ = m_;
+    for (std::size_t k = problem.right.size(); k-- > 0;) {
+      bottom_first_ = std::min(bottom_first_, problem.right[k].order < problem.degree ? m_ : m_ - 1);
+      right_[k] = {bottom_first_, m_ + n_ - 1};
+    }
+  }
+
+  // Where point row i's column i lies among its slots (0 unless a right row of order n
+  // lowered its first column).
+  std::size_t point_offset(std::size_t i) const { return i > bottom_first_ ? i - bottom_first_ : 0; }
+
+  ColumnRange operator()(std::size_t r) const {
+    if (r < a_) return left_[r];
+    if (r <= a_ + m_) return {std::min(r - a_, bottom_first_), r - a_ + n_ - 1};
+    return right_[r - a_ - m_ - 1];
+  }
+
+ private:
+  std::size_t a_, m_, n_;
+  std::size_t bottom_first_;  // the least first column of the right rows (m if none)
+  std::array<ColumnRange, max_degree> left_{}, right_{};
+};
+
+// The knot vector of the problem (seed step 1), checked to be resolvable.
+detail::Vector<double> problem_knots(const Problem& problem);
+
+// The basis row r of the system, for Degree (> 0: a compile-time constant the loops unroll
+// on). The span reciprocals are cached between consecutive rows, which mostly share a span or
+// follow one another.
+template <int Degree>
+class RowBasis {
+ public:
+  RowBasis(const Problem& problem, std::span<const double> knots) : problem_(problem), knots_(knots) {}
+
+  // The row, with N[k] for coefficient row.span - n + k.
+  Row compute(std::size_t r, std::array<double, max_degree + 1>& N) {
+    const Row row = row_at(problem_, r);
+    compute(row.span, row.t, row.order, N);
+    return row;
+  }
+  // The basis of order `order` at t on span `span`.
+  void compute(std::size_t span, double t, int order, std::array<double, max_degree + 1>& N) {
+    const int degree = Degree > 0 ? Degree : problem_.degree;
+    update_span_reciprocals<Degree>(knots_, degree, span, cached_span_, inverse_);
+    basis_functions<Degree>(knots_, degree, span, inverse_, t, order, N);
+  }
+
+ private:
+  const Problem& problem_;
+  std::span<const double> knots_;
+  SpanReciprocals inverse_{};
+  std::size_t cached_span_ = std::numeric_limits<std::size_t>::max() - 1;
+};
+
+inline Error overflow_error(std::size_t r, double t) {
+  // Only a basis that broke down (overflow in a derivative row) puts a nonzero off its columns.
+  return Error(ErrorKind::numerical, "the interpolation system overflows at row " + std::to_string(r) +
+                                         " (t = " + format_number(t) +
+                                         "): the spacing of t is too small "
+                                         "for this degree and these end conditions");
+}
+
+// The rows of an open system, as BandedLU builds them (see BandedRows).
+template <int Degree>
+class OpenRows {
+ public:
+  OpenRows(const Problem& problem, std::span<const double> knots)
+      : problem_(problem), knots_(knots), columns_(problem), basis_(problem, knots) {}
+
+  std::size_t size() const { return problem_.size(); }
+  ColumnRange columns(std::size_t r) const { return columns_(r); }
+  // Inlined into the elimination loop, like its steps (see BandedLU::eliminate).
+  [[gnu::always_inline]] void fill(std::size_t r, std::span<double> entries, std::span<double> rhs) {
+    const std::size_t i = r - problem_.left.size();
+    if (r < problem_.left.size() || i >= problem_.intervals()) [[unlikely]] {
+      fill_end_row(r, entries, rhs);
+      return;
+    }
+    // Point row i < m, the bulk: span i + n, t_i its first knot, where N_{i+n} vanishes.
+    const std::size_t n = degree();
+    const std::size_t m = problem_.intervals();
+    const auto levels = reciprocals_.levels(knots_, static_cast<int>(n), i + n, m - 1 + n);
+    const std::size_t offset = columns_.point_offset(i);
+    // Straight into the row's slots where N_{i+n}'s (zero) slot exists: a copy through a
+    // local array would store values one by one and load them in pairs, which stalls.
+    std::array<double, max_degree + 1> N;
+    const bool direct = offset + n < entries.size();
+    const std::span<double> out = direct ? entries.subspan(offset, n + 1) : std::span<double>(N);
+    basis_functions_with<Degree>(knots_, static_cast<int>(n), i + n, levels, problem_.points.t[i], 0, out);
+    if (out[n] != 0.0) throw overflow_error(r, problem_.points.t[i]);  // NaN: the basis broke down
+    if (!direct) std::copy_n(N.data(), n, entries.data() + offset);
+    std::copy_n(problem_.points.values.data() + i * problem_.points.dimension, rhs.size(), rhs.data());
+  }
+
+ private:
+  std::size_t degree() const { return static_cast<std::size_t>(Degree > 0 ? Degree : problem_.degree); }
+
+  // The condition rows and the last point row, off the hot path.
+  [[gnu::noinline]] void fill_end_row(std::size_t r, std::span<double> entries, std::span<double> rhs) {
+    std::array<double, max_degree + 1> N;
+    const Row row = basis_.compute(r, N);
+    const ColumnRange range = columns(r);
+    const std::size_t first_coefficient = row.span - degree();
+    for (std::size_t k = 0; k <= degree(); ++k) {
+      const double value = N[k];
+      if (value == 0.0) continue;  // the structural zeros are exact and lie outside the columns
+      const std::size_t column = first_coefficient + k;
+      if (column < range.first || column > range.last) throw overflow_error(r, row.t);
+      entries[column - range.first] = value;
+    }
+    std::copy(row.target, row.target + rhs.size(), rhs.begin());
+  }
+
+  const Problem& problem_;
+  std::span<const double> knots_;
+  OpenRowColumns columns_;
+  RowBasis<Degree> basis_;               // the condition rows and the last point row
+  ReciprocalTable<Degree> reciprocals_;  // the other point rows
+};
+
+// The whole system, assembled (periodic systems are solved from it; open ones only for tests).
+CollocationSystem build_system(const Problem& problem);
+
+// A periodic spline's coefficients c_0 .. c_{m+n-1} from the unknowns: unshifted, and the
+// last n repeating the first n.
+void unknowns_to_coefficients(const Problem& problem, std::span<const double> x, detail::Vector<double>& c);
+
+// d - A c for the spline with coefficients c, row by row (into `residual` when it is not
+// empty), and the worst relative miss: point rows against max |p|, condition rows against
+// their own magnitude. NaN if anything overflowed.
+double residual(const Problem& problem, std::span<const double> knots, std::span<const double> c,
+                std::span<double> residual, bool include_points = true);
+
+}  // namespace bspline::collocation

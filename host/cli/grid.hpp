@@ -1,0 +1,18 @@
+// The positions of `bspline sample`'s uniform grid, numpy.linspace's rule: sample i of `total`
+// over [a, b] is i * step + a with step = (b - a) / (total - 1), and the last is b exactly (the
+// rule the Vulkan evaluator computes on the device). Shared by sample and plot.
+#pragma once
+
+#include <cstddef>
+#include <span>
+
+namespace bspline::cli {
+
+// Writes the positions of samples first .. first + t.size() - 1 into t.
+inline void grid_positions(std::size_t first, std::size_t total, double a, double b, std::span<double> t) {
+  const double step = total > 1 ? (b - a) / static_cast<double>(total - 1) : 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<double>(first + i) * step + a;
+  if (!t.empty() && first + t.size() == total && total > 1) t.back() = b;
+}
+
+}  // namespace bspline::cli

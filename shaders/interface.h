@@ -1,0 +1,77 @@
+// What the host and the compute shaders agree on, written once and included by both sides:
+// shaders/common.glsl (GLSL) and host/src/curve_record.hpp (C++). Only the preprocessor's
+// common ground is used here: #define with plain integers and field lists.
+#ifndef BSPLINE_INTERFACE_H
+#define BSPLINE_INTERFACE_H
+
+// Specialization constant ids of evaluate.comp (write_only.comp reads DIMENSION, RUN, LANES).
+#define BSPLINE_SPEC_DEGREE 0
+#define BSPLINE_SPEC_DIMENSION 1
+#define BSPLINE_SPEC_DERIVATIVE 2
+#define BSPLINE_SPEC_WORKGROUP 3
+#define BSPLINE_SPEC_RUN 4
+#define BSPLINE_SPEC_MAX_DEGREE 5
+#define BSPLINE_SPEC_MAX_DIMENSION 6
+#define BSPLINE_SPEC_BATCH 7
+#define BSPLINE_SPEC_TANGENTS 8
+#define BSPLINE_SPEC_LANES 9
+#define BSPLINE_SPEC_EXPLICIT 10
+#define BSPLINE_SPEC_EXTRAPOLATION 11
+#define BSPLINE_SPEC_WALK 12
+#define BSPLINE_SPEC_WIDE_INDEX 13
+#define BSPLINE_SPEC_ANY_PERIODIC 14
+#define BSPLINE_SPEC_COUNT 15
+
+// Extrapolation modes, the values of bspline::Extrapolation (error is checked on the host).
+#define BSPLINE_MODE_EXTEND 0
+#define BSPLINE_MODE_CLAMP 1
+#define BSPLINE_MODE_NAN 2
+#define BSPLINE_MODE_PERIODIC 4
+
+// Descriptor bindings: the shared knot and coefficient buffers, explicit sample positions, the
+// output, a batch's curve records and each workgroup's first curve.
+#define BSPLINE_BINDING_KNOTS 0
+#define BSPLINE_BINDING_COEFFICIENTS 1
+#define BSPLINE_BINDING_POSITIONS 2
+#define BSPLINE_BINDING_VALUES 3
+#define BSPLINE_BINDING_CURVES 4
+#define BSPLINE_BINDING_GROUP_CURVES 5
+#define BSPLINE_BINDING_COUNT 6
+
+// One curve's record: what the shader is told about a curve and its samples, the same for a
+// single curve (in the push constants) and for each curve of a batch (its table). R is the
+// shader's real type, U a 32-bit unsigned integer. The reals come first, so that std430 lays
+// the record out as C++ does (the host checks it with static_asserts).
+#define BSPLINE_CURVE_REALS 5
+#define BSPLINE_CURVE_UINTS 14
+#define BSPLINE_CURVE_FIELDS(R, U)                                                                  \
+  R range_a;          /* uniform samples: t = index * step + range_a, the last one range_b */      \
+  R range_b;                                                                                         \
+  R step;                                                                                            \
+  R domain_a;         /* [t_0, t_m] */                                                              \
+  R domain_b;                                                                                        \
+  U degree;                                                                                          \
+  U dimension;                                                                                       \
+  U intervals;        /* m */                                                                        \
+  U knot_base;        /* where its knots and coefficients start in the shared buffers */            \
+  U coefficient_base;                                                                                \
+  U periodic;         /* 1: a periodic spline (t_m takes the value at t_0) */                       \
+  U extrapolation;    /* BSPLINE_MODE_* */                                                           \
+  U output_base;      /* element index of its first value, from the dispatch's target_base */       \
+  U stride;           /* elements from one sample's values to the next */                           \
+  U tangent_base;     /* element index of its first tangent, from target_base (TANGENTS) */         \
+  U sample_start;     /* its first sample among the dispatch's */                                   \
+  U samples;          /* a batch curve's sample count (one curve: unused) */                        \
+  U last_lo;          /* index of its last sample, which is range_b exactly (64 bits; */            \
+  U last_hi;          /* all bits set: fewer than two samples) */
+
+// The dispatch's own fields, after the single curve's record in the push constants.
+#define BSPLINE_DISPATCH_UINTS 5
+#define BSPLINE_DISPATCH_FIELDS(U)                                                                  \
+  U count;            /* samples in this dispatch (all curves, with a batch's gaps) */              \
+  U first_lo;         /* index of the dispatch's first sample in the whole job (64 bits) */         \
+  U first_hi;                                                                                        \
+  U target_base;      /* element index of the target's start in the bound output range */          \
+  U curves;           /* batches: curves in the table */
+
+#endif
