@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The performance figures of the README, side by side with SciPy in one run:
+# Every performance figure, side by side with SciPy in one run, printed and written with the
+# machine it ran on to bench/RESULTS.md (the project's one current table):
 #   bash bench/run.sh [BUILD_DIR]     (default build/, configured with -DCMAKE_BUILD_TYPE=Release)
 # Needs python3-scipy (Debian) for /usr/bin/python3. Single thread on both sides (lavapipe uses
 # its own threads). BILLION=1 adds a 1e9-sample float32 stream.
@@ -8,6 +9,25 @@ build=${1:-build}
 here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+results() {  # the figures of the log in $1 as bench/RESULTS.md
+  {
+    echo "# Performance"
+    echo
+    echo "Written by \`bash bench/run.sh\` on $(date -u +%Y-%m-%d); every figure is the best of alternated rounds."
+    echo
+    echo "Machine: $(nproc) cores of $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(free -g | awk '/Mem:/ {print $2}') GiB, Linux $(uname -r)."
+    echo
+    echo '```'
+    sed -n '/^== best of/,$p' "$1" | grep -v '^== round'
+    echo '```'
+  } > "$here/RESULTS.md"
+}
+if [ -z "${BSPLINE_BENCH_INNER:-}" ]; then
+  BSPLINE_BENCH_INNER=1 bash "$0" "$@" | tee "$work/log"
+  results "$work/log"
+  echo "== written to $here/RESULTS.md"
+  exit 0
+fi
 # Older OpenBLAS needs these on some processors; they slow a current one: unset for the
 # SciPy timings only, and keep BLAS to one thread like our side.
 py() { env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 /usr/bin/python3 "$@"; }

@@ -1,4 +1,4 @@
-// Internal: the one validation of interpolate()'s inputs (the foundation issue's point 7), and
+// Internal: the one validation of interpolate()'s inputs, and
 // what it finds out on the way for the fit to reuse.
 #pragma once
 

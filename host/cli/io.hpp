@@ -41,8 +41,8 @@ std::vector<double> parse_sample_positions(const std::string& path, std::string_
 // Re-throws a core Error about row `index` of the table with the row's location in front.
 [[noreturn]] void rethrow_located(const Error& error, const PointTable& table);
 
-// A file's bytes, in huge pages where it is large (on virtual machines a 4 KiB page fault
-// costs ~10 us: 40 ms for a 16 MB input).
+// A file's bytes, in huge pages where it is large (on virtual machines 4 KiB page faults are
+// costly).
 using FileBytes = detail::Vector<char>;
 inline std::string_view view(const FileBytes& bytes) { return {bytes.data(), bytes.size()}; }
 // The whole content of a file (or pipe). Throws Error(data) naming the file.

@@ -1,8 +1,7 @@
 // Internal: memory for the big arrays of a fit (band, knots, coefficients). Large blocks come
 // straight from the kernel as anonymous mappings that ask for transparent huge pages, which
-// spares the ~500x more page faults of 4 KiB pages: on virtual machines those faults cost
-// more than the whole LU (~10 us each on the project's machine, 0.1 s for 40 MB). Small blocks come from calloc. Either
-// way the memory is zeroed.
+// fault 512 times less often than 4 KiB pages: on virtual machines page faults can cost more
+// than the whole LU. Small blocks come from calloc. Either way the memory is zeroed.
 #pragma once
 
 #include <cstddef>
