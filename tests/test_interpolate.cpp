@@ -234,19 +234,18 @@ TEST(Interpolate, IllConditionedIsAnErrorNotGarbage) {
   std::vector<double> t = {0};
   for (int i = 1; i < 400; ++i) t.push_back(t.back() + (i % 7 == 0 ? 1e-4 : 1.0));
   const std::vector<double> p = oracle::random_values(t.size(), 12);
-  std::vector<double> even(t.size());
-  for (std::size_t i = 0; i < even.size(); ++i) even[i] = static_cast<double>(i);
+  // Well-conditioned controls: the same degrees with their conditions shared by both ends, over
+  // 40 evenly spaced points, are solved (a solver that refused everything would fail here).
+  std::vector<double> t40(40);
+  for (std::size_t i = 0; i < t40.size(); ++i) t40[i] = static_cast<double>(i);
+  const std::vector<double> p40(p.begin(), p.begin() + 40);
+  for (int degree : {6, 8}) {
+    EXPECT_LE(residual(interpolate(points_of(t40, p40), degree, helpers::clamped_for(degree, 1)), t40, p40), 1e-10)
+        << "degree " << degree;
+  }
   for (int degree : {6, 8, 10, 12, 14}) {
     std::vector<EndCondition> conditions;
     for (int k = 1; k < degree; ++k) conditions.push_back({End::left, k, {0.0}});
-    // A well-conditioned control: the same conditions over the first 40 points, evenly spaced,
-    // are solved (a solver that refused everything would fail here).
-    const std::vector<double> t40(even.begin(), even.begin() + 40), p40(p.begin(), p.begin() + 40);
-    if (degree <= 8) {
-      EXPECT_LE(residual(interpolate(points_of(t40, p40), degree, Boundary::explicit_conditions(conditions)), t40, p40),
-                1e-10)
-          << "degree " << degree;
-    }
     try {
       const Spline s = interpolate(points_of(t, p), degree, Boundary::explicit_conditions(conditions));
       EXPECT_LE(residual(s, t, p), 1e-10) << "degree " << degree;
