@@ -31,6 +31,8 @@ constexpr std::size_t chunk_samples = 1 << 16;
 
 Error usage(const std::string& message) { return Error(ErrorKind::parameter, message); }
 
+}  // namespace
+
 Boundary boundary_for(const SplineSource& source, int degree) {
   if (source.boundary) return parse_boundary(*source.boundary);
   if (degree % 2 == 0 && degree >= 1 && degree <= max_degree) {  // out of range: the core says so
@@ -40,6 +42,8 @@ Boundary boundary_for(const SplineSource& source, int degree) {
   }
   return Boundary::natural();
 }
+
+namespace {
 
 // --count K: a positive integer, also written like 1e7.
 std::size_t parse_count(const std::string& text) {
@@ -155,13 +159,12 @@ Spline load_spline(const SplineSource& source) {
     return spline_from_json(source.spline_file, std::string(view(read_file(source.spline_file))));
   }
   if (source.input.empty()) throw usage("no input: give a points file (INPUT) or --spline FILE.json");
-  boundary_for(source, source.degree.value_or(3));  // the options' errors before the file's
-  return fit_points(read_points(source.input), source);
+  const int degree = source.degree.value_or(3);
+  const Boundary boundary = boundary_for(source, degree);  // the options' errors before the file's
+  return fit_points(read_points(source.input), degree, boundary);
 }
 
-Spline fit_points(const PointTable& table, const SplineSource& source) {
-  const int degree = source.degree.value_or(3);
-  const Boundary boundary = boundary_for(source, degree);
+Spline fit_points(const PointTable& table, int degree, const Boundary& boundary) {
   try {
     return interpolate(table.points(), degree, boundary);
   } catch (const Error& e) {

@@ -32,9 +32,11 @@ struct SampleOptions {
 
 // Reads the points (or the spline file) and returns the spline. Throws Error.
 Spline load_spline(const SplineSource& source);
-// The spline through points already read (source's degree and --bc); errors name the file's
-// lines.
-Spline fit_points(const PointTable& table, const SplineSource& source);
+// The --bc conditions of `source` for `degree` (natural by default for odd degrees). Throws
+// Error(parameter).
+Boundary boundary_for(const SplineSource& source, int degree);
+// The spline through points already read; errors name the file's lines.
+Spline fit_points(const PointTable& table, int degree, const Boundary& boundary);
 
 // bspline fit: writes the spline JSON to `output` (stdout when empty).
 void run_fit(const SplineSource& source, const std::string& output);

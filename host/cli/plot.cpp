@@ -262,8 +262,10 @@ void run_plot(const PlotOptions& options) {
     throw Error(ErrorKind::parameter, "-o " + (options.output.empty() ? std::string("(missing)") : options.output) +
                                           ": a plot is written to a .png or .svg file");
   }
+  const int degree = options.source.degree.value_or(3);
+  const Boundary boundary = boundary_for(options.source, degree);
   const PointTable table = read_points(options.source.input);
-  const Spline spline = fit_points(table, options.source);
+  const Spline spline = fit_points(table, degree, boundary);
   std::string bytes;
   if (png) {
     try {

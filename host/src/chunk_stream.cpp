@@ -46,7 +46,7 @@ ChunkStream::ChunkStream(Dispatcher& dispatcher, bool staged, Stats& stats)
   const Context& context = dispatcher.context();
   const DeviceInfo& info = context.info();
   const EvaluatorOptions& options = dispatcher.options();
-  const std::size_t per_sample = dispatcher.curves().front().dimension * dispatcher.real_size();
+  const std::size_t per_sample = bytes_per_sample();
   chunk_samples_ = std::min({static_cast<std::size_t>(info.max_storage_buffer_range / per_sample),
                              dispatcher.max_dispatch_samples(),
                              std::max<std::size_t>(options.chunk_bytes / per_sample, 1)});
@@ -68,7 +68,7 @@ ChunkStream::~ChunkStream() { wait_all(); }
 // is it reported (with the smallest size tried).
 void ChunkStream::allocate_chunks(bool direct) {
   const Context& context = dispatcher_->context();
-  const std::size_t per_sample = dispatcher_->curves().front().dimension * dispatcher_->real_size();
+  const std::size_t per_sample = bytes_per_sample();
   for (;;) {
     try {
       for (const auto& slot : slots_) {
@@ -117,12 +117,21 @@ void ChunkStream::run(const CurveJob& job, int order, std::span<const double> po
       first_delivered = true;
     }
   };
+  // Every chunk runs the same pipeline: the constants are the whole job's.
+  const DispatchShape shape =
+      dispatcher_->shape(order, false, dispatcher_->lanes(job.samples, job.curve->intervals), job.samples, 0);
+  const Specialization constants = specialization({&job, 1}, shape);
+  stats_->vec4_blocks = constants.vec4_blocks != 0;
   try {
     for (std::size_t first = 0; first < job.samples; first += chunk_samples_) {
       Slot& slot = *slots_[next_slot];
       next_slot = (next_slot + 1) % slots_.size();
       if (slot.busy) deliver_timed(slot);  // the other slot's chunk computes meanwhile
-      submit(slot, job, order, first, std::min(chunk_samples_, job.samples - first), positions);
+      const Dispatch dispatch{.constants = constants,
+                              .single = &job,
+                              .count = std::min(chunk_samples_, job.samples - first),
+                              .first = first};
+      submit(slot, dispatch, positions);
       ++stats_->chunks;
     }
     for (std::size_t k = 0; k < slots_.size(); ++k) {  // drain, oldest first
@@ -136,8 +145,9 @@ void ChunkStream::run(const CurveJob& job, int order, std::span<const double> po
   stats_->pipeline_seconds = dispatcher_->pipeline_seconds();
 }
 
-void ChunkStream::submit(Slot& slot, const CurveJob& job, int order, std::size_t first, std::size_t count,
-                         std::span<const double> positions) {
+void ChunkStream::submit(Slot& slot, const Dispatch& dispatch, std::span<const double> positions) {
+  const CurveJob& job = *dispatch.single;
+  const std::size_t first = dispatch.first, count = dispatch.count;
   const Context& context = dispatcher_->context();
   const VolkDeviceTable& vk = context.table();
   const std::size_t real = dispatcher_->real_size();
@@ -160,11 +170,6 @@ void ChunkStream::submit(Slot& slot, const CurveJob& job, int order, std::size_t
   barrier(vk, command, stages,
           VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT, stages,
           VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT);
-  const CurveJob* single = &job;
-  const DispatchShape shape = dispatcher_->shape(order, false, dispatcher_->lanes(job.samples, job.curve->intervals),
-                                                 job.samples, 0);
-  const Dispatch dispatch{.constants = specialization({single, 1}, shape), .single = single, .count = count,
-                          .first = first};
   dispatcher_->record(command, slot.set, dispatch, {});
   record_copy_out(slot, count);
   check(vk.vkEndCommandBuffer(command), "vkEndCommandBuffer");
@@ -177,7 +182,6 @@ void ChunkStream::submit(Slot& slot, const CurveJob& job, int order, std::size_t
   slot.busy = true;
   slot.first = first;
   slot.count = count;
-  stats_->vec4_blocks = dispatch.constants.vec4_blocks != 0;
 }
 
 // The chunk's values made visible to the host: through the staging copy, or directly.
@@ -191,7 +195,7 @@ void ChunkStream::record_copy_out(const Slot& slot, std::size_t count) const {
   }
   barrier(vk, command, compute, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
           VK_ACCESS_TRANSFER_READ_BIT);
-  const VkBufferCopy region{0, 0, count * dispatcher_->curves().front().dimension * dispatcher_->real_size()};
+  const VkBufferCopy region{0, 0, count * bytes_per_sample()};
   vk.vkCmdCopyBuffer(command, slot.values.handle(), slot.staging.handle(), 1, &region);
   barrier(vk, command, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
           VK_ACCESS_HOST_READ_BIT);

@@ -59,8 +59,10 @@ class ChunkStream {
     std::size_t first = 0, count = 0;
   };
   void allocate_chunks(bool direct);
-  void submit(Slot& slot, const CurveJob& job, int order, std::size_t first, std::size_t count,
-              std::span<const double> positions);
+  void submit(Slot& slot, const Dispatch& dispatch, std::span<const double> positions);
+  std::size_t bytes_per_sample() const noexcept {
+    return dispatcher_->curves().front().dimension * dispatcher_->real_size();
+  }
   void record_copy_out(const Slot& slot, std::size_t count) const;
   void deliver(Slot& slot, const Sink& sink);
   void wait_all() noexcept;

@@ -122,7 +122,6 @@ void Dispatcher::check_offset(VkDeviceSize offset) const {
 
 Target Dispatcher::target(VkBuffer buffer, VkDeviceSize offset, VkDeviceSize end, VkBuffer curves,
                           VkBuffer group_curves) {
-  check_offset(offset);
   const std::size_t real = real_size();
   const VkDeviceSize alignment = std::max<VkDeviceSize>(context_->info().min_storage_buffer_offset_alignment, 1);
   const VkDeviceSize base = offset / alignment * alignment;

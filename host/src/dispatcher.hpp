@@ -64,7 +64,7 @@ class Dispatcher {
   Bindings bindings(VkDescriptorBufferInfo values, VkBuffer positions = VK_NULL_HANDLE,
                     VkBuffer curves = VK_NULL_HANDLE, VkBuffer group_curves = VK_NULL_HANDLE) const;
   // The descriptor set for writing bytes [offset, end) of `buffer` (with a batch's tables),
-  // made once per distinct range and tables and reused. Checks the offset (check_offset).
+  // made once per distinct range and tables and reused. The caller has checked the offset.
   Target target(VkBuffer buffer, VkDeviceSize offset, VkDeviceSize end, VkBuffer curves = VK_NULL_HANDLE,
                 VkBuffer group_curves = VK_NULL_HANDLE);
   // Drops the sets naming `buffer` (as target or table); they are rewritten before reuse.
