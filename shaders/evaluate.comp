@@ -351,6 +351,8 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
   // and skips what the curve does not need: unrolled, each array index is then a constant and
   // the arrays live in registers. lavapipe's compiler does not unroll a loop whose count is an
   // outer loop's variable, and its arrays then sit in memory, every access a gather.
+  // A batch's records are relative to the target's start; one curve's record has it added.
+  const uint target_base = BATCH != 0 ? job.target_base : 0u;
   int s = s_begin;
   for (;;) {  // one curve per pass
     // Fixed by specialization where the pipeline has one degree and dimension: constant loops.
@@ -380,8 +382,8 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
 
           // NaN outside (Extrapolation::nan), else zero above the degree, else the sum.
           const uint local = g - curve.sample_start;
-          const uint out_base = job.target_base + curve.output_base + local * curve.stride;
-          const uint tangent_out = job.target_base + curve.tangent_base + local * curve.stride;
+          const uint out_base = target_base + curve.output_base + local * curve.stride;
+          const uint tangent_out = target_base + curve.tangent_base + local * curve.stride;
           for (int k = 0; k < MAX_DIMENSION; ++k) {
             if (k >= d) continue;
             precise REAL sum = REAL(0);

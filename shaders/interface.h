@@ -57,9 +57,9 @@
   U coefficient_base;                                                                                \
   U periodic;         /* 1: a periodic spline (t_m takes the value at t_0) */                       \
   U extrapolation;    /* BSPLINE_MODE_* */                                                           \
-  U output_base;      /* element index of its first value, from the dispatch's target_base */       \
+  U output_base;      /* element index of its first value (a batch's: from target_base) */          \
   U stride;           /* elements from one sample's values to the next */                           \
-  U tangent_base;     /* element index of its first tangent, from target_base (TANGENTS) */         \
+  U tangent_base;     /* the same for its first tangent (TANGENTS) */                               \
   U sample_start;     /* its first sample among the dispatch's */                                   \
   U samples;          /* a batch curve's sample count (one curve: unused) */                        \
   U last_lo;          /* index of its last sample, which is range_b exactly (64 bits; */            \
@@ -71,7 +71,7 @@
   U count;            /* samples in this dispatch (all curves, with a batch's gaps) */              \
   U first_lo;         /* index of the dispatch's first sample in the whole job (64 bits) */         \
   U first_hi;                                                                                        \
-  U target_base;      /* element index of the target's start in the bound output range */          \
+  U target_base;      /* element index of a batch's target in the bound output range */           \
   U curves;           /* batches: curves in the table */
 
 #endif

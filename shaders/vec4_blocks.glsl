@@ -63,7 +63,7 @@ void evaluate_block(CurveRecord curve, uint first, int n) {
     }
     v[i] = outside ? not_a_number() : (DERIVATIVE > n ? REAL(0) : sum);
   }
-  values4[(job.target_base + curve.output_base + first - curve.sample_start) / uint(BLOCK)] = REAL4(v[0], v[1], v[2], v[3]);
+  values4[(curve.output_base + first - curve.sample_start) / uint(BLOCK)] = REAL4(v[0], v[1], v[2], v[3]);
 }
 
 // VEC4_BLOCKS: the run's windows of BLOCK * LANES consecutive samples from window `w`, while

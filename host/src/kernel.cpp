@@ -183,7 +183,11 @@ void Kernel::write_set(VkDescriptorSet set, const Bindings& bindings) const {
 template <typename Real>
 void Kernel::push(VkCommandBuffer command, const Dispatch& dispatch) const {
   PushConstants<Real> push{};
-  if (dispatch.single != nullptr) push.curve = record_of<Real>(*dispatch.single);
+  if (dispatch.single != nullptr) {  // the shader adds target_base to a batch's records only
+    push.curve = record_of<Real>(*dispatch.single);
+    push.curve.output_base += static_cast<std::uint32_t>(dispatch.target_base);
+    push.curve.tangent_base += static_cast<std::uint32_t>(dispatch.target_base);
+  }
   const std::uint64_t first = dispatch.first;
   push.count = static_cast<std::uint32_t>(dispatch.count);
   push.first_lo = static_cast<std::uint32_t>(first);
