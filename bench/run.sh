@@ -3,7 +3,9 @@
 # machine it ran on to bench/RESULTS.md (the project's one current table):
 #   bash bench/run.sh [BUILD_DIR]     (default build/, configured with -DCMAKE_BUILD_TYPE=Release)
 # Needs python3-scipy (Debian) for /usr/bin/python3. Single thread on both sides (lavapipe uses
-# its own threads). BILLION=1 adds a 1e9-sample float32 stream.
+# its own threads). BILLION=1 adds a 1e9-sample float32 stream. BASELINE=DIR (another build,
+# of an older commit) runs the Vulkan and batch benchmarks of both, alternating, the older's
+# lines marked "baseline |".
 set -euo pipefail
 build=${1:-build}
 here=$(cd "$(dirname "$0")" && pwd)
@@ -41,6 +43,19 @@ best_of_3() {  # wall seconds of the fastest of three runs of "$@"
   echo "$best"
 }
 
+device_bench() {  # bench/$1 with the rest as arguments; with BASELINE, both builds alternating
+  local program=$1
+  shift
+  if [ -z "${BASELINE:-}" ]; then
+    "$build/bench/$program" "$@"
+    return
+  fi
+  for round in 1 2; do
+    "$BASELINE/bench/$program" "$@" | sed 's/^/baseline | /'
+    "$build/bench/$program" "$@" | sed 's/^/this     | /'
+  done
+}
+
 echo "== machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(uname -r)"
 # The host throttles shared VMs for seconds at a time: the two sides alternate for ROUNDS rounds
 # (default 3), and each figure is the side's best, so neither is timed only in a slow phase.
@@ -71,10 +86,10 @@ awk '
   }' "$work/ours.txt" "$work/theirs.txt"
 
 echo "== Vulkan (bench_vulkan, on the device --device auto picks; VK_DRIVER_FILES selects lavapipe)"
-"$build/bench/bench_vulkan" 100000000 ${BILLION:+--billion}
+device_bench bench_vulkan 100000000 ${BILLION:+--billion}
 
 echo "== batches (bench_batch: 1e4 curves x 1e3 samples in one dispatch, and the batch's CPU fit)"
-"$build/bench/bench_batch"
+device_bench bench_batch
 
 echo "== end to end: 10,000,000 samples of an m = 1e6 natural cubic to .f32"
 py "$here/scipy_bench.py" --points 1000000 "$work/pts.npy"

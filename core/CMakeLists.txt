@@ -6,6 +6,7 @@ add_library(bspline_core
   src/boundary.cpp
   src/collocation.cpp
   src/cyclic.cpp
+  src/derivative.cpp
   src/error.cpp
   src/interpolate.cpp
   src/knots.cpp

@@ -45,6 +45,8 @@ add_library(bspline_vulkan_objects OBJECT
   src/chunk_stream.cpp
   src/context.cpp
   src/curve_job.cpp
+  src/device_splines.cpp
+  src/pipeline_store.cpp
   src/dispatcher.cpp
   src/evaluator.cpp
   src/kernel.cpp

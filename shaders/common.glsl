@@ -6,12 +6,18 @@
 
 #include "interface.h"
 
+// POINT: a point or length on the t axis (shaders/interface.h), KNOT: a knot as the knot buffer
+// holds it (float32: the pair of lambda_i - t_0, then lambda_{i+1} - lambda_i).
 #ifdef BSPLINE_FLOAT64
 #define REAL double
 #define REAL4 dvec4
+#define POINT double
+#define KNOT double
 #else
 #define REAL float
 #define REAL4 vec4
+#define POINT vec2
+#define KNOT vec4
 #endif
 
 layout(local_size_x_id = BSPLINE_SPEC_WORKGROUP) in;  // the workgroup size is a specialization constant
@@ -26,9 +32,9 @@ uint first_sample_of_invocation(int run, int lanes) {
   return (gl_WorkGroupID.x * gl_WorkGroupSize.x + team * uint(lanes)) * uint(run) + lane;
 }
 
-layout(std430, binding = BSPLINE_BINDING_KNOTS) readonly buffer Knots { REAL knots[]; };
+layout(std430, binding = BSPLINE_BINDING_KNOTS) readonly buffer Knots { KNOT knots[]; };
 layout(std430, binding = BSPLINE_BINDING_COEFFICIENTS) readonly buffer Coefficients { REAL coefficients[]; };
-layout(std430, binding = BSPLINE_BINDING_POSITIONS) readonly buffer Positions { REAL positions[]; };
+layout(std430, binding = BSPLINE_BINDING_POSITIONS) readonly buffer Positions { POINT positions[]; };
 layout(std430, binding = BSPLINE_BINDING_VALUES) writeonly buffer Values { REAL values[]; };
 // The same buffer as blocks of four values (evaluate.comp's VEC4_BLOCKS): lavapipe stores a
 // vector's components in one pass over a SIMD vector's lanes, half the cost of four passes.
@@ -38,7 +44,7 @@ layout(std430, binding = BSPLINE_BINDING_VALUES) writeonly buffer Values4 { REAL
 // in its table, and each workgroup's first curve in group_first_curve (one entry more than
 // there are groups).
 struct CurveRecord {
-  BSPLINE_CURVE_FIELDS(REAL, uint)
+  BSPLINE_CURVE_FIELDS(POINT, uint)
 };
 layout(std430, binding = BSPLINE_BINDING_CURVES) readonly buffer Curves { CurveRecord curves[]; };
 layout(std430, binding = BSPLINE_BINDING_GROUP_CURVES) readonly buffer GroupCurves { uint group_first_curve[]; };

@@ -2,7 +2,9 @@
 // RUN consecutive samples per invocation: f^(DERIVATIVE)(t) = sum_r c_{j-n+r} N_{j-n+r}(t). The span search,
 // the reciprocals and the basis triangle are the loops of core/include/bspline/span.hpp and
 // basis.hpp, with the same names and the same order of operations, so the CPU is this
-// shader's oracle. `precise` keeps the compiler from fusing multiply-adds the CPU does not fuse.
+// shader's oracle in float64. `precise` keeps the compiler from fusing multiply-adds the CPU does
+// not fuse. float32 evaluates in each span's own frame (shaders/position.glsl) and takes
+// derivatives as splines of lower degree (shaders/interface.h), so DERIVATIVE is 0 there.
 // One curve comes from the push constants; a batch (BATCH = 1) from the curve table, each
 // invocation finding its first sample's curve by bisection over the curves' sample_start
 // (each curve's samples begin a run: the samples between curves are gaps, skipped).
@@ -51,6 +53,12 @@ layout(constant_id = BSPLINE_SPEC_ANY_PERIODIC) const int ANY_PERIODIC = 1;
 // curve, d = 1, an increasing uniform grid inside the domain, and dense samples, on CPU
 // devices. A define, not a specialization constant: lavapipe spends about 35 ms of each
 // pipeline's creation on the block code even where a constant leaves it out.
+// float32 evaluates its end spans' pieces in Taylor form (near_an_end).
+#ifdef BSPLINE_FLOAT64
+const bool TAYLOR_ENDS = false;
+#else
+const bool TAYLOR_ENDS = true;
+#endif
 #ifdef BSPLINE_VEC4_BLOCKS
 const int VEC4_BLOCKS = 1;
 #else
@@ -58,7 +66,11 @@ const int VEC4_BLOCKS = 0;
 #endif
 const int BLOCK = 4;
 
-const int RECIPROCALS = MAX_DEGREE * (MAX_DEGREE + 1) / 2;
+#ifndef BSPLINE_FLOAT64
+#include "pairs.glsl"
+#endif
+#include "span_cache.glsl"
+#include "position.glsl"
 
 // Curve `index` of a batch's table, or the push constants' one curve.
 CurveRecord load_curve(uint index) {
@@ -80,102 +92,6 @@ uint curve_of(uint g) {
     }
   }
   return lo;
-}
-
-// find_span(): galloping from the hint, then bisection, over the curve's knots (base: its
-// first); t_m and beyond -> the last real span.
-uint find_span(REAL t, uint hint, uint base, uint first, uint last) {
-  uint lo = clamp(hint, first, last);
-  uint hi;
-  if (t < knots[base + lo]) {
-    hi = lo;
-    uint step = 1u;
-    for (;;) {
-      if (hi - first <= step) {
-        lo = first;
-        break;
-      }
-      const uint probe = hi - step;
-      if (knots[base + probe] <= t) {
-        lo = probe;
-        break;
-      }
-      hi = probe;
-      step *= 2u;
-    }
-  } else {
-    uint step = 1u;
-    for (;;) {
-      if (lo + step > last) {
-        hi = last + 1u;
-        break;
-      }
-      const uint probe = lo + step;
-      if (t < knots[base + probe]) {
-        hi = probe;
-        break;
-      }
-      lo = probe;
-      step *= 2u;
-    }
-  }
-  while (hi - lo > 1u) {
-    const uint mid = lo + (hi - lo) / 2u;
-    if (knots[base + mid] <= t) {
-      lo = mid;
-    } else {
-      hi = mid;
-    }
-  }
-  return lo;
-}
-
-REAL not_a_number() {
-#ifdef BSPLINE_FLOAT64
-  return packDouble2x32(uvec2(0u, 0x7ff80000u));
-#else
-  return uintBitsToFloat(0x7fc00000u);
-#endif
-}
-
-// Sample g of `curve`: its position after the extrapolation rule (the seam of a periodic
-// spline taken to t_0), or `outside` when it gets NaN (Extrapolation::nan).
-REAL sample_position(CurveRecord curve, uint g, out bool outside) {
-  const REAL a = curve.domain_a;
-  const REAL b = curve.domain_b;
-  const uint local = g - curve.sample_start;
-  // The sample position, as the CPU computes it (numpy.linspace's rule for the grid).
-  precise REAL x;
-  if (EXPLICIT != 0) {  // a specialization: lavapipe would run the load even where not taken
-    x = positions[g];
-  } else {
-    const uint lo = job.first_lo + local;
-    if (WIDE_INDEX != 0) {
-      const uint hi = job.first_hi + (lo < local ? 1u : 0u);  // carry
-      const REAL index = REAL(hi) * REAL(4294967296.0) + REAL(lo);
-      x = lo == curve.last_lo && hi == curve.last_hi ? curve.range_b : index * curve.step + curve.range_a;
-    } else {  // the same value: REAL(0) * 2^32 + REAL(lo) is REAL(lo)
-      x = lo == curve.last_lo ? curve.range_b : REAL(lo) * curve.step + curve.range_a;
-    }
-  }
-  outside = false;
-  const uint mode = EXTRAPOLATION >= 0 ? uint(EXTRAPOLATION) : curve.extrapolation;
-  if (mode != EXTEND && !(x >= a && x <= b)) {  // outside, or NaN
-    if (mode == NAN_OUTSIDE) {
-      outside = true;
-      x = a;  // any position: its value is replaced
-    } else if (mode == CLAMP) {
-      x = x < a ? a : (x > b ? b : x);
-    } else if (mode == PERIODIC) {
-      const REAL period = b - a;
-      precise REAL r = x - a;
-      r = r - period * trunc(r / period);  // fmod
-      x = a + r;
-      if (x < a) x += period;
-    }
-  }
-  if (ANY_PERIODIC != 0 && x == b && curve.periodic != 0u) x = a;  // exact periodicity at the seam
-  return x;
 }
 
 // One past the batch curve's last sample (none for one curve: the largest uint). The host
@@ -205,95 +121,10 @@ int samples_before(uint first_sample, uint end) {
   return whole >= uint(RUN / BLOCK) ? RUN : min(RUN, int(whole) * BLOCK + part);
 }
 
-// What a span's samples share, cached: its knots lambda[k] = l_{j-n+1+k}, k = 0..2n-1
-// (lambda[n-1] is l_j), its n+1 coefficients of d components, and span_reciprocals():
-// inverse[p(p-1)/2 + r] = 1 / (l_{j+r+1} - l_{j+r+1-p}). Each invocation's own (private)
-// variables, which load_span fills and next_span shifts in place.
-const int LAMBDAS = 2 * MAX_DEGREE;
-const int COEFFICIENTS = (MAX_DEGREE + 1) * MAX_DIMENSION;
-const int INVERSES = RECIPROCALS > 0 ? RECIPROCALS : 1;
-const int BASIS = MAX_DEGREE + 1;  // the nonzero basis functions at most
-REAL lambda[LAMBDAS];
-REAL c[COEFFICIENTS];
-REAL inverse[INVERSES];
-#ifdef BSPLINE_VEC4_BLOCKS
-// VEC4_BLOCKS: the same for the span after the cached one (j + 1).
-REAL lambda_next[LAMBDAS];
-REAL c_next[COEFFICIENTS];
-REAL inverse_next[INVERSES];
-#endif
-
-// What load_span and next_span read and compute, in one place so both give the same values:
-// knot k of span j's cache, where span j's coefficients start, and reciprocal (p, r) from the
-// cached knots.
-REAL span_knot(CurveRecord curve, uint j, int n, int k) { return knots[curve.knot_base + j - uint(n) + 1u + uint(k)]; }
-uint span_coefficients(CurveRecord curve, uint j, int n, int d) { return curve.coefficient_base + (j - uint(n)) * uint(d); }
-// The cache of span j (next false) or of span j + 1 (next true, VEC4_BLOCKS).
-#ifdef BSPLINE_VEC4_BLOCKS
-REAL cached_knot(bool next, int k) { return next ? lambda_next[k] : lambda[k]; }
-REAL cached_coefficient(bool next, int k) { return next ? c_next[k] : c[k]; }
-REAL cached_inverse(bool next, int k) { return next ? inverse_next[k] : inverse[k]; }
-#else
-REAL cached_knot(bool next, int k) { return lambda[k]; }
-REAL cached_coefficient(bool next, int k) { return c[k]; }
-REAL cached_inverse(bool next, int k) { return inverse[k]; }
-#endif
-REAL span_reciprocal(bool next, int n, int p, int r) {
-  return REAL(1) / (cached_knot(next, n + r) - cached_knot(next, n + r - p));
-}
-
-// Fills the cache for span j of `curve` (degree n, dimension d).
-void load_span(CurveRecord curve, uint j, int n, int d) {
-  for (int k = 0; k < 2 * MAX_DEGREE; ++k) {
-    if (k < 2 * n) lambda[k] = span_knot(curve, j, n, k);
-  }
-  const uint c_base = span_coefficients(curve, j, n, d);
-  for (int k = 0; k < (MAX_DEGREE + 1) * MAX_DIMENSION; ++k) {
-    if (k < (n + 1) * d) c[k] = coefficients[c_base + uint(k)];
-  }
-  for (int p = 1; p <= MAX_DEGREE; ++p) {
-    for (int r = 0; r < MAX_DEGREE; ++r) {
-      if (p <= n && r < p) inverse[p * (p - 1) / 2 + r] = span_reciprocal(false, n, p, r);
-    }
-  }
-}
-
-// Turns span j - 1's cache into span j's: what the two share moves down one place,
-// and only one knot, d coefficients and one reciprocal per level are read or computed (by
-// load_span's functions, so the same values). Sorted samples take this step at every knot
-// they pass, load_span only after a search.
-void next_span(CurveRecord curve, uint j, int n, int d) {
-  for (int k = 0; k < 2 * MAX_DEGREE; ++k) {
-    if (k < 2 * n - 1) {
-      lambda[k] = lambda[k + 1];
-    } else if (k == 2 * n - 1) {
-      lambda[k] = span_knot(curve, j, n, k);
-    }
-  }
-  const uint c_base = span_coefficients(curve, j, n, d);
-  for (int k = 0; k < (MAX_DEGREE + 1) * MAX_DIMENSION; ++k) {
-    if (k < n * d) {
-      c[k] = c[k + d];
-    } else if (k < (n + 1) * d) {
-      c[k] = coefficients[c_base + uint(k)];
-    }
-  }
-  for (int p = 1; p <= MAX_DEGREE; ++p) {
-    const int level = p * (p - 1) / 2;
-    for (int r = 0; r < MAX_DEGREE; ++r) {
-      if (p > n || r >= p) continue;
-      if (r < p - 1) {
-        inverse[level + r] = inverse[level + r + 1];
-      } else {
-        inverse[level + r] = span_reciprocal(false, n, p, r);
-      }
-    }
-  }
-}
-
 // basis_functions(): the triangle for x in the span of the cache `next` picks, value levels then
-// derivative levels. With TANGENTS the last level is run both ways: N the values, T the
-// first derivatives.
+// derivative levels. With TANGENTS, T gets the first derivatives' basis: float64 runs the last
+// level both ways (N the values, T the derivatives of the same functions); float32 keeps the
+// degree n - 1 functions of the level before, which f' takes with its own coefficients.
 void basis_functions(REAL x, int n, bool next, precise out REAL N[BASIS], precise out REAL T[BASIS]) {
   N[0] = REAL(1);
   const int value_levels = n - DERIVATIVE;
@@ -301,6 +132,7 @@ void basis_functions(REAL x, int n, bool next, precise out REAL N[BASIS], precis
     if (p > n) continue;
     const int level = p * (p - 1) / 2;
     if (TANGENTS != 0 && p == n) {
+#ifdef BSPLINE_FLOAT64
       precise REAL saved = REAL(0);
       for (int r = 0; r < MAX_DEGREE; ++r) {
         if (r >= p) continue;
@@ -309,6 +141,11 @@ void basis_functions(REAL x, int n, bool next, precise out REAL N[BASIS], precis
         saved = temp;
       }
       T[p] = saved;
+#else
+      for (int r = 0; r < MAX_DEGREE; ++r) {
+        if (r < p) T[r] = N[r];
+      }
+#endif
     }
     precise REAL saved = REAL(0);
     if (p <= value_levels) {
@@ -330,6 +167,90 @@ void basis_functions(REAL x, int n, bool next, precise out REAL N[BASIS], precis
   }
 }
 
+// Component k of f' from basis_functions' T: float64 the spline's coefficients, float32 those
+// of f' (n of them, over the degree n - 1 functions).
+REAL tangent_sum(int n, int d, int k, REAL T[BASIS]) {
+  precise REAL tangent = REAL(0);
+  for (int r = 0; r <= MAX_DEGREE; ++r) {
+#ifdef BSPLINE_FLOAT64
+    if (r <= n) tangent += c[r * d + k] * T[r];
+#else
+    if (r < n) tangent += c_tangent[r * d + k] * T[r];
+#endif
+  }
+  return tangent;
+}
+
+
+#ifndef BSPLINE_FLOAT64
+// float32 near and past the ends: whether x (span j's frame) lies in the outer half of an end
+// span or beyond it, and that end piece's component k in Taylor form about its end in units of
+// the span's width (shaders/interface.h), by Horner's rule, with its derivative (the tangent).
+// There the basis triangle would cancel digits: past the end its functions grow with
+// alternating signs, and near it they weigh the coefficients of the extension knots' functions,
+// which end conditions can make large.
+bool near_an_end(REAL x, uint j, uint first_span, uint last_span) {
+  return (j == first_span && x < span_width * REAL(0.5)) || (j == last_span && x > span_width * REAL(0.5));
+}
+REAL end_piece(CurveRecord curve, REAL x, uint j, uint last_span, int n, int d, int k, out REAL slope) {
+  const bool right = j == last_span;
+  precise REAL s = (right ? x - span_width : x) / span_width;
+  const uint base = curve.end_base + (right ? uint((n + 1) * d) : 0u) + uint(k);
+  precise REAL value = REAL(0);
+  precise REAL derivative = REAL(0);
+  for (int q = 0; q <= MAX_DEGREE; ++q) {
+    const int i = MAX_DEGREE - q;
+    if (i > n) continue;
+    derivative = derivative * s + value;
+    value = value * s + coefficients[base + uint(i * d)];
+  }
+  slope = derivative / span_width;
+  return value;
+}
+#endif
+
+// Sample g of `curve` at x (the cache's frame) in span j: its d values (NaN outside, zero above
+// the degree, else the sum) and with TANGENTS its first derivatives; end_span: j is an end span
+// (float32 may take its Taylor piece).
+void write_sample(CurveRecord curve, uint g, REAL x, bool outside, uint j, uint first_span, uint last_span, int n,
+                  int d, uint target_base, bool end_span) {
+  REAL N[BASIS];
+  REAL T[BASIS];
+  basis_functions(x, n, false, N, T);
+  const uint local = g - curve.sample_start;
+  const uint out_base = target_base + curve.output_base + local * curve.stride;
+  const uint tangent_out = target_base + curve.tangent_base + local * curve.stride;
+#ifndef BSPLINE_FLOAT64
+  const bool beyond = end_span && near_an_end(x, j, first_span, last_span);
+#endif
+  for (int k = 0; k < MAX_DIMENSION; ++k) {
+    if (k >= d) continue;
+    precise REAL sum = REAL(0);
+    for (int r = 0; r <= MAX_DEGREE; ++r) {
+      if (r <= n) sum += c[r * d + k] * N[r];
+    }
+    REAL tangent = TANGENTS != 0 ? tangent_sum(n, d, k, T) : REAL(0);
+#ifndef BSPLINE_FLOAT64
+    if (beyond) sum = end_piece(curve, x, j, last_span, n, d, k, tangent);
+#endif
+    values[out_base + uint(k)] = outside ? not_a_number() : (DERIVATIVE > n ? REAL(0) : sum);
+    if (TANGENTS != 0) values[tangent_out + uint(k)] = outside ? not_a_number() : tangent;
+  }
+}
+
+// The run's next sample (s, g) and its position x: whether it lies in span j (or gets NaN) on
+// the same curve. run_done: the run ends here; unplaced: the step did not place it (float32:
+// rebase does, outside the loop over samples).
+bool next_in_span(CurveRecord curve, uint first_sample, uint j, uint last_span, int n, int run_end, inout int s,
+                  inout uint g, inout REAL x, inout bool outside, out bool unplaced, out bool run_done) {
+  ++s;
+  g = sample_of(first_sample, s);
+  run_done = s >= run_end;
+  unplaced = false;
+  if (run_done) return false;
+  x = span_position(curve, g, j, last_span, outside, unplaced);
+  return !unplaced && (outside || (x >= span_begin(n) && (x < span_end(n) || j == last_span)));
+}
 
 // Samples s_begin .. s_end - 1 of an invocation's RUN (sample_of), one at a time.
 void evaluate_run(uint first_sample, int s_begin, int s_end) {
@@ -363,59 +284,40 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
     while (s < run_end) {  // one search per pass
       uint g = sample_of(first_sample, s);
       bool outside;
-      REAL x = sample_position(curve, g, outside);
-
-      // The span, searched from where t would lie if the knots were uniform.
-      const REAL guess = (x - curve.domain_a) * (REAL(curve.intervals) / (curve.domain_b - curve.domain_a));
-      uint j = find_span(x, guess > REAL(0) ? first_span + uint(min(guess, REAL(curve.intervals - 1u))) : first_span,
-                         curve.knot_base, first_span, last_span);
-      if (j != cached_span) load_span(curve, j, n, d);
-      cached_span = j;
+      REAL x;
+      uint j = locate(curve, g, n, d, first_span, last_span, cached_span, x, outside);
 
       bool run_done = false;
       bool inside = true;  // x lies in span j (or gets NaN): the search's span holds it
+      bool unplaced = false;
       for (int walked = 0;;) {  // one span per pass
-        for (; inside;) {  // one sample per pass, x in span j (or NaN)
-          REAL N[BASIS];
-          REAL T[BASIS];
-          basis_functions(x, n, false, N, T);
-
-          // NaN outside (Extrapolation::nan), else zero above the degree, else the sum.
-          const uint local = g - curve.sample_start;
-          const uint out_base = target_base + curve.output_base + local * curve.stride;
-          const uint tangent_out = target_base + curve.tangent_base + local * curve.stride;
-          for (int k = 0; k < MAX_DIMENSION; ++k) {
-            if (k >= d) continue;
-            precise REAL sum = REAL(0);
-            for (int r = 0; r <= MAX_DEGREE; ++r) {
-              if (r <= n) sum += c[r * d + k] * N[r];
-            }
-            values[out_base + uint(k)] = outside ? not_a_number() : (DERIVATIVE > n ? REAL(0) : sum);
-            if (TANGENTS != 0) {
-              precise REAL tangent = REAL(0);
-              for (int r = 0; r <= MAX_DEGREE; ++r) {
-                if (r <= n) tangent += c[r * d + k] * T[r];
-              }
-              values[tangent_out + uint(k)] = outside ? not_a_number() : tangent;
-            }
-          }
-
-          // The next sample, while it lies in this span (or gets NaN) on the same curve.
-          ++s;
-          g = sample_of(first_sample, s);
-          run_done = s >= run_end;
-          if (run_done) break;
-          x = sample_position(curve, g, outside);
-          if (!outside && !(x >= lambda[n - 1] && (x < lambda[n] || j == last_span))) break;
+        // One sample per pass, x in span j (or NaN). float32 takes its end spans (their Taylor
+        // pieces) in a loop of their own, which the other spans' samples skip.
+        const bool end_span = TAYLOR_ENDS && (j == first_span || j == last_span);
+        const bool wrote = inside;
+        for (bool more = inside && end_span; more;) {
+          write_sample(curve, g, x, outside, j, first_span, last_span, n, d, target_base, true);
+          more = next_in_span(curve, first_sample, j, last_span, n, run_end, s, g, x, outside, unplaced, run_done);
+        }
+        for (bool more = inside && !end_span; more;) {
+          write_sample(curve, g, x, outside, j, first_span, last_span, n, d, target_base, false);
+          more = next_in_span(curve, first_sample, j, last_span, n, run_end, s, g, x, outside, unplaced, run_done);
+        }
+        if (unplaced) {  // float32: the sample the step did not place, placed exactly
+          unplaced = false;
+          x = rebase(curve, g, x, outside);
+          inside = outside || (x >= span_begin(n) && (x < span_end(n) || j == last_span));
+          if (inside) continue;
         }
         // The sample lies past span j: step on, up to WALK knots without a sample, else search.
-        if (inside) walked = 0;
-        if (run_done || j == last_span || !(x >= lambda[n]) || walked == WALK) break;
+        if (wrote) walked = 0;
+        if (run_done || j == last_span || !(x >= span_end(n)) || walked == WALK) break;
         ++walked;
         ++j;
         next_span(curve, j, n, d);
         cached_span = j;
-        inside = x < lambda[n] || j == last_span;  // x >= lambda[n - 1], the knot just passed
+        x = rebase(curve, g, x, outside);
+        inside = x < span_end(n) || j == last_span;  // x >= span_begin(n), the knot just passed
       }
       if (run_done) break;
     }

@@ -39,22 +39,26 @@
 #define BSPLINE_BINDING_COUNT 6
 
 // One curve's record: what the shader is told about a curve and its samples, the same for a
-// single curve (in the push constants) and for each curve of a batch (its table). R is the
-// shader's real type, U a 32-bit unsigned integer. The reals come first, so that std430 lays
+// single curve (in the push constants) and for each curve of a batch (its table). P is a point
+// or a length on the t axis, 8 bytes in both precisions: float64 a double (t itself); float32 a
+// float pair (hi, lo) whose sum is the point minus the curve's origin t_0 (a length: itself),
+// about 48 bits. U is a 32-bit unsigned integer. The P fields come first, so that std430 lays
 // the record out as C++ does (the host checks it with static_asserts).
-#define BSPLINE_CURVE_REALS 5
-#define BSPLINE_CURVE_UINTS 14
-#define BSPLINE_CURVE_FIELDS(R, U)                                                                  \
-  R range_a;          /* uniform samples: t = index * step + range_a, the last one range_b */      \
-  R range_b;                                                                                         \
-  R step;                                                                                            \
-  R domain_a;         /* [t_0, t_m] */                                                              \
-  R domain_b;                                                                                        \
-  U degree;                                                                                          \
+#define BSPLINE_CURVE_POINTS 5
+#define BSPLINE_CURVE_UINTS 16
+#define BSPLINE_CURVE_FIELDS(P, U)                                                                  \
+  P range_a;          /* uniform samples: t = index * step + range_a, the last one range_b */      \
+  P range_b;          /* (float32: range_a is the dispatch's first sample, index from there) */    \
+  P step;                                                                                            \
+  P domain_a;         /* [t_0, t_m] */                                                              \
+  P domain_b;                                                                                        \
+  U degree;           /* of the spline the shader evaluates (float32: n - order, see below) */     \
   U dimension;                                                                                       \
   U intervals;        /* m */                                                                        \
   U knot_base;        /* where its knots and coefficients start in the shared buffers */            \
   U coefficient_base;                                                                                \
+  U tangent_coefficient_base; /* float32 with TANGENTS: the coefficients of f' */                   \
+  U end_base;         /* float32: the end pieces in Taylor form (below) */                          \
   U periodic;         /* 1: a periodic spline (t_m takes the value at t_0) */                       \
   U extrapolation;    /* BSPLINE_MODE_* */                                                           \
   U output_base;      /* element index of its first value (a batch's: from target_base) */          \
@@ -64,6 +68,16 @@
   U samples;          /* a batch curve's sample count (one curve: unused) */                        \
   U last_lo;          /* index of its last sample, which is range_b exactly (64 bits; */            \
   U last_hi;          /* all bits set: fewer than two samples) */
+
+// float32 evaluates d^k f / dt^k as the spline of degree n - k whose coefficients the host
+// computed in double (bspline/derivative.hpp) over the knots from lambda_k, so the float32
+// shader never differences: its record names that spline (knot_base moved on by k,
+// coefficient_base at c^(k)), with DERIVATIVE 0. Orders above n evaluate a zero spline of
+// degree 0. Its knots are (hi, lo, width, 0): the pair of lambda_i - t_0 and lambda_{i+1} -
+// lambda_i, both from doubles. In the outer half of the end spans and past the ends it
+// evaluates that spline's end pieces in Taylor form about the end, in units of the end span's
+// width h: sum_i b_i ((t - end) / h)^i with b_i = f^(k+i)(end) h^i / i! from the host, n - k + 1
+// rows of d at end_base for t_0, as many after them for t_m (evaluate.comp's near_an_end).
 
 // The dispatch's own fields, after the single curve's record in the push constants.
 #define BSPLINE_DISPATCH_UINTS 5

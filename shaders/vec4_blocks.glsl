@@ -18,12 +18,38 @@ void copy_cache_to_next() {
   for (int k = 0; k < LAMBDAS; ++k) lambda_next[k] = lambda[k];
   for (int k = 0; k < COEFFICIENTS; ++k) c_next[k] = c[k];
   for (int k = 0; k < INVERSES; ++k) inverse_next[k] = inverse[k];
+#ifndef BSPLINE_FLOAT64
+  for (int k = 0; k < WIDTHS; ++k) widths_next[k] = widths[k];
+  span_left_next = span_left;
+  span_width_next = span_width;
+#endif
 }
 void copy_next_to_cache() {
   for (int k = 0; k < LAMBDAS; ++k) lambda[k] = lambda_next[k];
   for (int k = 0; k < COEFFICIENTS; ++k) c[k] = c_next[k];
   for (int k = 0; k < INVERSES; ++k) inverse[k] = inverse_next[k];
+#ifndef BSPLINE_FLOAT64
+  for (int k = 0; k < WIDTHS; ++k) widths[k] = widths_next[k];
+  span_left = span_left_next;
+  span_width = span_width_next;
+#endif
 }
+
+// Where the _next cache's span begins and ends, and a position in the span cache's frame as
+// one in the _next cache's (next true): float64's frame is t for both; float32's starts at l_j
+// for the span cache and at l_{j+1} for the _next one.
+#ifdef BSPLINE_FLOAT64
+REAL next_begin(int n) { return lambda_next[n - 1]; }
+REAL next_end(int n) { return lambda_next[n]; }
+REAL in_frame(REAL x, bool next) { return x; }
+#else
+REAL next_begin(int n) { return span_width; }
+REAL next_end(int n) { return span_reach; }
+REAL in_frame(REAL x, bool next) {
+  precise REAL moved = x - span_width;
+  return next ? moved : x;
+}
+#endif
 
 // With both caches holding the same span, the _next cache becomes span `j_next` (the one after):
 // next_span steps the span cache on, and the two swap.
@@ -44,24 +70,37 @@ void step_next_cache(CurveRecord curve, uint j_next, int n) {
     inverse_next[k] = inverse[k];
     inverse[k] = kept;
   }
+#ifndef BSPLINE_FLOAT64
+  for (int k = 0; k < WIDTHS; ++k) {
+    const REAL kept = widths_next[k];
+    widths_next[k] = widths[k];
+    widths[k] = kept;
+  }
+  const vec2 left = span_left_next;
+  span_left_next = span_left;
+  span_left = left;
+  const REAL width = span_width_next;
+  span_width_next = span_width;
+  span_width = width;
+  span_reach = span_width + span_width_next;
+#endif
 }
 
 // VEC4_BLOCKS: this lane's BLOCK samples from `first`, each in span j (the cache) or j + 1
 // (the _next cache) as it lies, stored as one vector.
-void evaluate_block(CurveRecord curve, uint first, int n) {
+void evaluate_block(CurveRecord curve, uint first, int n, uint j, uint last_span) {
   REAL v[BLOCK];
   for (int i = 0; i < BLOCK; ++i) {
-    bool outside;
-    REAL x = sample_position(curve, first + uint(i), outside);
-    bool next = x >= lambda[n];  // past l_{j+1}
+    const REAL x = block_position(curve, first + uint(i));
+    bool next = x >= next_begin(n);  // past l_{j+1}
     REAL N[BASIS];
     REAL T[BASIS];
-    basis_functions(x, n, next, N, T);
+    basis_functions(in_frame(x, next), n, next, N, T);
     precise REAL sum = REAL(0);
     for (int r = 0; r <= MAX_DEGREE; ++r) {
       if (r <= n) sum += cached_coefficient(next, r) * N[r];
     }
-    v[i] = outside ? not_a_number() : (DERIVATIVE > n ? REAL(0) : sum);
+    v[i] = DERIVATIVE > n ? REAL(0) : sum;  // (inside the domain: never NaN)
   }
   values4[(curve.output_base + first - curve.sample_start) / uint(BLOCK)] = REAL4(v[0], v[1], v[2], v[3]);
 }
@@ -83,33 +122,34 @@ uint evaluate_blocks(uint first_sample, uint w) {
   const uint windows = whole_windows(team);
   if (w >= windows) return windows;
   bool outside;
-  const REAL x_first = sample_position(curve, team + w * window, outside);
-  REAL x_last = sample_position(curve, team + w * window + window - 1u, outside);
-  const REAL guess = (x_first - curve.domain_a) * (REAL(curve.intervals) / (curve.domain_b - curve.domain_a));
-  uint j = find_span(x_first, guess > REAL(0) ? first_span + uint(min(guess, REAL(curve.intervals - 1u))) : first_span,
-                     curve.knot_base, first_span, last_span);
-  load_span(curve, j, n, 1);
+  uint cached_span = 0xffffffffu;
+  REAL x_first;
+  uint j = locate(curve, team + w * window, n, 1, first_span, last_span, cached_span, x_first, outside);
   if (j < last_span) {  // _next: span j + 1
     copy_cache_to_next();
     step_next_cache(curve, j + 1u, n);
   }
-  if (!(j < last_span && x_first >= lambda[n - 1] && x_first <= x_last && x_last < lambda_next[n])) return w;
+  bool unplaced;
+  REAL x_last = span_position(curve, team + w * window + window - 1u, j, last_span, outside, unplaced);
+  if (unplaced || !(j < last_span && x_first >= span_begin(n) && x_first <= x_last && x_last < next_end(n))) return w;
   for (;;) {  // one span per pass
     for (;;) {  // one window per pass, its samples in span j or j + 1
-      evaluate_block(curve, team + w * window + lane * uint(BLOCK), n);
+      evaluate_block(curve, team + w * window + lane * uint(BLOCK), n, j, last_span);
       ++w;
       if (w == windows) return w;
-      x_last = sample_position(curve, team + w * window + window - 1u, outside);
-      if (!(x_last >= lambda[n - 1] && x_last < lambda_next[n])) break;
+      x_last = span_position(curve, team + w * window + window - 1u, j, last_span, outside, unplaced);
+      if (unplaced || !(x_last >= span_begin(n) && x_last < next_end(n))) break;
     }
     // Window w ends past span j + 1: step on a span where it starts in span j + 1, else
     // search again (in a call of its own, after window w one sample at a time).
-    const REAL x_start = sample_position(curve, team + w * window, outside);
-    if (!(j + 1u < last_span && x_start >= lambda_next[n - 1])) return w;
+    REAL x_start = span_position(curve, team + w * window, j, last_span, outside, unplaced);
+    if (unplaced || !(j + 1u < last_span && x_start >= next_begin(n))) return w;
     ++j;  // the span cache takes _next's span, and _next the one after
     copy_next_to_cache();
     step_next_cache(curve, j + 1u, n);
-    if (!(x_start <= x_last && x_last < lambda_next[n])) return w;
+    x_start = advance_anchor(curve, team + w * window);
+    x_last = span_position(curve, team + w * window + window - 1u, j, last_span, outside, unplaced);
+    if (unplaced || !(x_start <= x_last && x_last < next_end(n))) return w;
   }
   return w;
 }

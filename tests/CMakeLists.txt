@@ -15,6 +15,7 @@ add_executable(bspline_tests
   test_malformed_jobs.cpp
   test_vulkan.cpp
   test_batch.cpp
+  test_float32.cpp
   test_plot.cpp
   test_limits.cpp
   test_resources.cpp)

@@ -103,16 +103,20 @@ TEST_F(VulkanBatch, OneDispatchEqualsEachCurveAlone) {
                                  expected.insert(expected.end(), chunk.begin(), chunk.end());
                                });
         ASSERT_EQ(placement.stride[i], d);
+        // float32: both within twice its bound (2e-6 of max |f^(k)|, tests/test_float32.cpp) of
+        // each other; a batch's runs are shorter, so its samples are placed from other anchors.
+        double scale = 0;
+        for (double v : expected) scale = std::max(scale, std::abs(v));
         for (std::size_t k = 0; k < expected.size(); ++k) {
           const double got = values[placement.positions[i] + k];
           if (precision == Precision::f64) {
             ASSERT_EQ(got, expected[k]) << "curve " << i << " value " << k << " order " << order;
           } else {
-            worst = std::max(worst, std::abs(got - expected[k]) / std::max(1.0, std::abs(expected[k])));
+            worst = std::max(worst, std::abs(got - expected[k]) / std::max(scale, 1e-300));
           }
         }
       }
-      EXPECT_LE(worst, 1e-6) << "float32 batch vs float32 alone, order " << order;
+      EXPECT_LE(worst, 4e-6) << "float32 batch vs float32 alone, order " << order;
     }
   }
   skip_unless_float64();

@@ -1,7 +1,9 @@
 // The `bspline` executable end to end: outputs, exit codes (1 bad input, 2 bad usage),
 // one-line messages, and no output file left by a failed run.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -211,6 +213,45 @@ TEST_F(Cli, GpuFloat64EqualsTheCpuDigitForDigit) {
     ASSERT_EQ(f, static_cast<float>(v)) << i;
     ASSERT_EQ(static_cast<double>(f), v) << i;  // float32 work: the double is a float
   }
+}
+
+// float32 far from 0 (t in [-1e9, -1e9 + 1], 51 positions with --at): the float64 values to
+// float32's accuracy, with no note; and what float32 cannot carry (values past its range) is
+// refused before anything is written, naming the case and --precision f64.
+TEST_F(Cli, Float32FarFromZeroAndWhatItCannotCarry) {
+  std::string points, at;
+  for (int i = 0; i <= 50; ++i) {
+    char line[96];
+    std::snprintf(line, sizeof line, "%.17g,%.17g\n", -1e9 + i / 50.0, std::sin(i / 8.0));
+    points += line;
+    std::snprintf(line, sizeof line, "%.17g\n", -1e9 + i / 50.0 + 0.007);
+    at += line;
+  }
+  write("far.csv", points);
+  write("far.txt", at);
+  const Result f32 = run("sample far.csv --at far.txt --derivative 1 --device gpu --precision f32");
+  ASSERT_EQ(f32.code, 0) << f32.err;
+  EXPECT_EQ(f32.err, "");
+  const Result f64 = run("sample far.csv --at far.txt --derivative 1 --device cpu");
+  const std::vector<std::string> got = lines_of(f32.out), want = lines_of(f64.out);
+  ASSERT_EQ(got.size(), 52u);
+  ASSERT_EQ(want.size(), 52u);
+  double scale = 0, worst = 0;
+  for (std::size_t i = 1; i < want.size(); ++i) scale = std::max(scale, std::abs(std::stod(want[i].substr(want[i].find(',') + 1))));
+  for (std::size_t i = 1; i < got.size(); ++i) {
+    const double g = std::stod(got[i].substr(got[i].find(',') + 1));
+    const double w = std::stod(want[i].substr(want[i].find(',') + 1));
+    ASSERT_TRUE(std::isfinite(g)) << got[i];
+    worst = std::max(worst, std::abs(g - w) / scale);
+  }
+  EXPECT_LE(worst, 2e-6);
+  write("huge.csv", "0,1e38\n1,-2e38\n2,1e38\n3,0\n");
+  expect_failure("sample huge.csv --count 5 --device gpu --precision f32 -o out.f32", 1,
+                 "float32 cannot carry derivative order 0 of this spline over [0, 3]: its values reach about");
+  EXPECT_NE(run("sample huge.csv --count 5 --device gpu --precision f32").err.find("(use --precision f64)"),
+            std::string::npos);
+  EXPECT_EQ(run("sample huge.csv --count 5 --device gpu --precision f64 -o out.f64").code, 0);
+  expect_no_files_but({"seed.csv", "far.csv", "far.txt", "huge.csv", "out.f64"});
 }
 
 TEST_F(Cli, AutoFallsBackToTheCpuWithANote) {

@@ -80,8 +80,6 @@ TEST_F(Vulkan, DeviceIsDescribed) {
 TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
   double worst64 = 0;
   double worst32 = 0;
-  double worst32_exact = 0;
-  double worst32_extended = 0;
   const bool float64 = context_->info().float64;
   for (int degree = 1; degree <= 7; ++degree) {
     for (std::size_t d = 1; d <= 4; ++d) {
@@ -101,15 +99,6 @@ TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
         std::optional<Evaluator> evaluator64;
         if (float64) evaluator64.emplace(*context_, spline, Precision::f64);
         Evaluator evaluator32(*context_, spline, Precision::f32);
-        auto to_float = [](std::span<const double> v) {
-          std::vector<double> r(v.begin(), v.end());
-          for (double& value : r) value = static_cast<float>(value);
-          return r;
-        };
-        // (Periodic splines keep exact knots here: their rounded extension is no longer periodic.)
-        const Spline rounded = spline.periodic() ? spline
-                                                 : Spline(spline.degree(), spline.dimension(), to_float(spline.knots()),
-                                                          to_float(spline.coefficients()), spline.boundary());
         for (Extrapolation mode : modes) {
           for (int order = 0; order <= degree + 1; ++order) {
             SCOPED_TRACE("degree " + std::to_string(degree) + ", d = " + std::to_string(d) + ", " +
@@ -138,33 +127,11 @@ TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
               });
               worst64 = std::max(worst64, relative_difference(gpu_grid, cpu_grid, values));
             }
-            if (order <= 2) {  // f32 for the orders renderers use: positions, tangents, curvature
-              const std::vector<double> gpu32 = evaluator32.evaluate_at(x, order, mode);
-              // What the float32 shader computes with: knots, coefficients and t rounded to float.
-              // Against that, the difference is the arithmetic alone; against the exact spline it
-              // also holds the rounding of the inputs, which derivatives amplify (and which can
-              // move a sample at a knot across a jump of the n-th derivative).
-              std::vector<double> x32(x.size());
-              for (std::size_t i = 0; i < x.size(); ++i) x32[i] = static_cast<float>(x[i]);
-              std::vector<double> cpu32(x.size() * d);
-              rounded.evaluate(x32, cpu32, order, mode);
-              // Continuing a degree-7 piece two intervals past the end cancels digits in float:
-              // those samples are measured apart (extend mode, outside the domain).
-              std::vector<double> in_gpu, in_cpu, out_gpu, out_cpu;
-              const std::vector<double>& reference = spline.periodic() ? cpu : cpu32;
-              for (std::size_t i = 0; i < x.size(); ++i) {
-                const bool outside = mode == Extrapolation::extend && (x[i] < t.front() || x[i] > t.back());
-                (outside ? out_gpu : in_gpu)
-                    .insert((outside ? out_gpu : in_gpu).end(), gpu32.begin() + i * d, gpu32.begin() + (i + 1) * d);
-                (outside ? out_cpu : in_cpu)
-                    .insert((outside ? out_cpu : in_cpu).end(), reference.begin() + i * d,
-                            reference.begin() + (i + 1) * d);
-              }
-              if (!spline.periodic() || order < degree) {
-                worst32 = std::max(worst32, relative_difference(in_gpu, in_cpu, values));
-                worst32_extended = std::max(worst32_extended, relative_difference(out_gpu, out_cpu, values));
-              }
-              if (order < degree) worst32_exact = std::max(worst32_exact, relative_difference(gpu32, cpu, values));
+            // float32 against the exact spline at the same t, relative to max |f^(k)| (the
+            // float32 issue's bound), for the orders renderers use: positions, tangents,
+            // curvature (tests/test_float32.cpp takes every order and domain).
+            if (order <= 2) {
+              worst32 = std::max(worst32, relative_difference(evaluator32.evaluate_at(x, order, mode), cpu, {}));
             }
           }
         }
@@ -172,13 +139,11 @@ TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
     }
   }
   EXPECT_LE(worst64, 1e-12);
-  EXPECT_LE(worst32, 1e-5);
-  EXPECT_LE(worst32_extended, 1e-3);
-  EXPECT_LE(worst32_exact, 2e-4);  // float32's t and knots: the float32 issue tightens this
+  EXPECT_LE(worst32, 2e-6);
   std::printf(
-      "[ measured ] max relative difference to the CPU: float64 %.3g; float32 %.3g against float-rounded inputs "
-      "(%.3g extending up to two intervals past the ends), %.3g against the exact spline (orders below the degree)\n",
-      worst64, worst32, worst32_extended, worst32_exact);
+      "[ measured ] max relative difference to the CPU: float64 %.3g; float32 %.3g of max |f^(k)| against the exact "
+      "spline (orders 0..2, inside and up to two intervals past the ends)\n",
+      worst64, worst32);
 }
 
 TEST_F(Vulkan, UniformSamplesMatchTheCpuGrid) {
@@ -322,8 +287,9 @@ TEST_F(Vulkan, RunLengthsGiveIdenticalResults) {
 // devices (VEC4_BLOCKS in shaders/evaluate.comp): windows of 4 x lanes samples in one pass where
 // they lie in one span or two, one sample at a time where a short interval puts more knots in
 // them (the intervals here differ ninefold), and at the dispatch's end (the count leaves a part
-// of a window). Degrees 1, 2, 3 and 5, derivative orders 0, 1 and n, both precisions: the same bits as
-// one sample per invocation (which never takes blocks), and in float64 the CPU's values.
+// of a window). Degrees 1, 2, 3 and 5, derivative orders 0, 1 and n: in float64 the same bits as
+// one sample per invocation (which never takes blocks) and the CPU's values; in float32 both
+// within its bound of the exact spline.
 TEST_F(Vulkan, Vec4BlocksGiveTheSameBitsAsOneSampleAtATime) {
   const std::vector<double> t = oracle::irregular_t(60, 21);
   const std::vector<double> p = oracle::random_values(60, 22);
@@ -351,11 +317,15 @@ TEST_F(Vulkan, Vec4BlocksGiveTheSameBitsAsOneSampleAtATime) {
           return out;
         };
         const std::vector<double> blocks = run(0);
-        EXPECT_EQ(blocks, run(1)) << "degree " << degree << ", order " << order;
-        if (precision == Precision::f64) {  // float32's error is the cross-check's, above: the same bits
-          std::vector<double> cpu(count);
-          spline.evaluate(x, cpu, order);
+        const std::vector<double> one_at_a_time = run(1);
+        std::vector<double> cpu(count);
+        spline.evaluate(x, cpu, order);
+        if (precision == Precision::f64) {
+          EXPECT_EQ(blocks, one_at_a_time) << "degree " << degree << ", order " << order;
           EXPECT_LE(relative_difference(blocks, cpu, p), 1e-12) << "degree " << degree << ", order " << order;
+        } else {  // each places its samples from its own first one: float32's bound, not the same bits
+          EXPECT_LE(relative_difference(blocks, cpu, {}), 2e-6) << "degree " << degree << ", order " << order;
+          EXPECT_LE(relative_difference(one_at_a_time, cpu, {}), 2e-6) << "degree " << degree << ", order " << order;
         }
       }
     }

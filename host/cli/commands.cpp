@@ -88,22 +88,6 @@ std::string csv_header(std::size_t dimension) {
   return header;
 }
 
-// float32 carries t with 24 bits: over a long domain of short intervals that leaves little for
-// the position inside an interval, and the values lose digits. Say so rather than let it pass.
-void warn_float32_resolution(const Spline& spline) {
-  const std::span<const double> knots = spline.knots();
-  double shortest = knots.back() - knots.front();
-  for (std::size_t i = 1; i < knots.size(); ++i) shortest = std::min(shortest, knots[i] - knots[i - 1]);
-  const double magnitude = std::max(std::abs(knots.front()), std::abs(knots.back()));
-  const double resolution = magnitude * 0x1p-24;
-  if (resolution > 1e-5 * shortest) {
-    std::fprintf(stderr,
-                 "bspline: note: float32 resolves t to %.3g here, %.2g of the shortest interval: expect errors of that "
-                 "order (--precision f64 does not lose them)\n",
-                 resolution, resolution / shortest);
-  }
-}
-
 // The Vulkan device for --device, or nothing for the CPU. `auto` falls back to the CPU with a
 // one-line note when there is no loader or no device; gpu and gpu:N make that an error.
 struct DeviceChoice {
@@ -180,6 +164,31 @@ void run_fit(const SplineSource& source, const std::string& output) {
   file.commit();
 }
 
+namespace {
+
+// A uniform grid: count samples over [a, b].
+struct GridRange {
+  std::size_t count = 0;
+  double a = 0, b = 0;
+};
+
+// What the device refuses of the job (float32's range), before the output exists.
+void check_device_job(const vulkan::Evaluator& evaluator, const SampleOptions& options,
+                      const std::vector<double>& positions, const GridRange& grid, Extrapolation how) {
+  try {
+    if (options.at) {
+      evaluator.check_at(positions, options.derivative, how);
+    } else {
+      evaluator.check_uniform(grid.count, grid.a, grid.b, options.derivative, how);
+    }
+  } catch (const Error& e) {
+    if (evaluator.precision() != vulkan::Precision::f32) throw;
+    throw Error(e.kind(), std::string(e.what()) + " (use --precision f64)");
+  }
+}
+
+}  // namespace
+
 void run_sample(const SampleOptions& options) {
   const bool device_named = options.device == "cpu" || options.device == "auto" || options.device == "gpu" ||
                             (options.device.starts_with("gpu:") && options.device.size() > 4);
@@ -247,7 +256,7 @@ void run_sample(const SampleOptions& options) {
       throw vulkan::VulkanError(e.failure(), std::string(e.what()) + " (use --precision f32)", e.result());
     }
   }
-  if (evaluator && precision == vulkan::Precision::f32) warn_float32_resolution(spline);
+  if (evaluator) check_device_job(*evaluator, options, positions, {total, a, b}, how);
 
   OutputFile file(options.output);
   SampleWriter writer(file, format, spline.dimension(), total, csv_header(spline.dimension()));

@@ -49,7 +49,7 @@ Buffer upload_records(const Context& context, std::span<const detail::CurveJob> 
   Buffer buffer(context, std::max<VkDeviceSize>(jobs.size() * sizeof(detail::CurveRecord<Real>), 16),
                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
   auto* out = static_cast<detail::CurveRecord<Real>*>(buffer.mapped());
-  for (std::size_t i = 0; i < jobs.size(); ++i) out[i] = detail::record_of<Real>(jobs[i]);
+  for (std::size_t i = 0; i < jobs.size(); ++i) out[i] = detail::record_of<Real>(jobs[i], 0);
   return buffer;
 }
 
@@ -107,7 +107,7 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
                                      .a = request.a.value_or(curves[i].domain.begin),
                                      .b = request.b.value_or(curves[i].domain.end)};
     try {
-      state->jobs.push_back(make_curve_job(curves[i], grid, order, mode, tangents));
+      state->jobs.push_back(make_curve_job(curves[i], grid, order, mode, tangents, dispatcher.precision()));
     } catch (const Error& error) {
       throw Error(error.kind(), "curve " + std::to_string(i) + ": " + error.what());
     }
@@ -151,7 +151,7 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
                                           std::to_string(info.max_storage_buffer_range));
   }
   state->dispatch_samples = dispatched;
-  state->constants = specialization(state->jobs, dispatcher.shape(order, tangents, lanes, dispatched, 0));
+  state->constants = specialization(state->jobs, dispatcher.shape(tangents, lanes, dispatched, 0));
   const Context& context = dispatcher.context();
   state->curves = dispatcher.precision() == Precision::f64 ? upload_records<double>(context, state->jobs)
                                                            : upload_records<float>(context, state->jobs);
@@ -171,7 +171,8 @@ void Batch::record(VkCommandBuffer command, BatchPlan& plan, VkBuffer buffer, Vk
   dispatcher.check_offset(offset);
   if (state.samples == 0) return;
   const detail::Target target =
-      dispatcher.target(buffer, offset, offset + state.placement.end, state.curves.handle(), state.group_curves.handle());
+      dispatcher.target(buffer, offset, offset + state.placement.end, state.jobs.front().shader.window,
+                        state.curves.handle(), state.group_curves.handle());
   const detail::Dispatch dispatch{.constants = state.constants,
                                   .count = state.dispatch_samples,
                                   .target_base = target.target_base,

@@ -36,7 +36,7 @@ Buffer::Buffer(const Context& context, VkDeviceSize size, VkBufferUsageFlags usa
     check(vk.vkMapMemory(device, memory, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
     // Drivers whose device memory is plain host memory (lavapipe) map it in 4 KiB pages;
     // first touched in huge pages instead, a chunk's buffers fault far less often.
-    detail::advise_huge_pages(mapped_, static_cast<std::size_t>(requirements.size));
+    bspline::detail::advise_huge_pages(mapped_, static_cast<std::size_t>(requirements.size));
   }
 }
 

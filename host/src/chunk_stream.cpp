@@ -104,7 +104,7 @@ void ChunkStream::wait_all() noexcept {
   }
 }
 
-void ChunkStream::run(const CurveJob& job, int order, std::span<const double> positions, const Sink& sink) {
+void ChunkStream::run(const CurveJob& job, std::span<const double> positions, const Sink& sink) {
   const auto start = Clock::now();
   stats_->chunks = 0;
   if (job.samples == 0) return;
@@ -119,7 +119,7 @@ void ChunkStream::run(const CurveJob& job, int order, std::span<const double> po
   };
   // Every chunk runs the same pipeline: the constants are the whole job's.
   const DispatchShape shape =
-      dispatcher_->shape(order, false, dispatcher_->lanes(job.samples, job.curve->intervals), job.samples, 0);
+      dispatcher_->shape(false, dispatcher_->lanes(job.samples, job.curve->intervals), job.samples, 0);
   const Specialization constants = specialization({&job, 1}, shape);
   stats_->vec4_blocks = constants.vec4_blocks != 0;
   try {
@@ -150,14 +150,12 @@ void ChunkStream::submit(Slot& slot, const Dispatch& dispatch, std::span<const d
   const std::size_t first = dispatch.first, count = dispatch.count;
   const Context& context = dispatcher_->context();
   const VolkDeviceTable& vk = context.table();
-  const std::size_t real = dispatcher_->real_size();
-  if (job.explicit_positions) {
-    if (slot.positions.size() < chunk_samples_ * real) {
-      slot.positions = Buffer(context, chunk_samples_ * real, storage, true);
-    }
-    copy_as(dispatcher_->precision(), positions.subspan(first, count), slot.positions.mapped());
+  if (job.explicit_positions) {  // 8 bytes a position: float64's double, float32's pair
+    if (slot.positions.size() < chunk_samples_ * 8) slot.positions = Buffer(context, chunk_samples_ * 8, storage, true);
+    copy_positions(dispatcher_->precision(), job.curve->domain.begin, positions.subspan(first, count),
+                   slot.positions.mapped());
   }
-  dispatcher_->write_set(slot.set, dispatcher_->bindings({slot.values.handle(), 0, VK_WHOLE_SIZE},
+  dispatcher_->write_set(slot.set, dispatcher_->bindings({slot.values.handle(), 0, VK_WHOLE_SIZE}, job.shader.window,
                                                          job.explicit_positions ? slot.positions.handle()
                                                                                 : VK_NULL_HANDLE));
   const VkCommandBuffer command = slot.command;

@@ -45,7 +45,7 @@ class ChunkStream {
 
   // Evaluates `job` (positions: its explicit t, if it has them) chunk by chunk into `sink`, in
   // order. Leaves nothing in flight, also when it throws.
-  void run(const CurveJob& job, int order, std::span<const double> positions, const Sink& sink);
+  void run(const CurveJob& job, std::span<const double> positions, const Sink& sink);
 
  private:
   struct Slot {

@@ -1,5 +1,7 @@
 #include "bspline/vulkan/context.hpp"
 
+#include "pipeline_store.hpp"
+
 #include <dlfcn.h>
 #include <volk.h>
 
@@ -298,6 +300,7 @@ void Context::create_device() {
   volkLoadDeviceTable(table_.get(), device_);
   owned_device_ = OwnedRoot<VkDevice>(device_, table_->vkDestroyDevice, table_->vkDeviceWaitIdle);
   table_->vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
+  pipelines_ = std::make_unique<detail::PipelineStore>(device_, *table_);
 }
 
 Context::Context(const AdoptedDevice& adopted) : adopted_(true) {
@@ -330,6 +333,7 @@ Context::Context(const AdoptedDevice& adopted) : adopted_(true) {
   }
   table_ = std::make_unique<VolkDeviceTable>();
   volkLoadDeviceTable(table_.get(), device_);
+  pipelines_ = std::make_unique<detail::PipelineStore>(device_, *table_);
 }
 
 Context::Context(Context&& other) noexcept = default;

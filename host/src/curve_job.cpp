@@ -1,6 +1,8 @@
 #include "curve_job.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include "bspline/error.hpp"
@@ -37,10 +39,82 @@ bool vec4_blocks(const CurveJob& job, const DispatchShape& shape) {
   return shape.cpu_device && form && grid && dense;
 }
 
+
+// The spline the shader evaluates (ShaderSpline): float32 takes f^(order)'s, and for orders
+// above n the zero spline of degree 0 over the real knots.
+ShaderSpline shader_spline(const DeviceCurve& curve, int order, bool tangents, Precision precision) {
+  if (precision == Precision::f64) {
+    return {.degree = curve.degree,
+            .order = order,
+            .window = curve.windows[0],
+            .knot_base = curve.knot_base,
+            .coefficient_base = curve.order_base[0]};
+  }
+  const std::size_t k = std::min(static_cast<std::size_t>(order), curve.window_count - 1);
+  // Tangents bind windows 0 and 1 together (f and f'), which lie one after the other.
+  const Window window = tangents ? Window{curve.windows[0].begin, curve.windows[1].end} : curve.windows[k];
+  return {.degree = std::max(curve.degree - order, 0),
+          .order = 0,
+          .window = window,
+          .knot_base = curve.knot_base + static_cast<std::size_t>(std::min(order, curve.degree)),
+          .coefficient_base = curve.order_base[k] - window.begin,
+          .tangent_coefficient_base = tangents ? curve.order_base[1] - window.begin : 0,
+          .end_base = curve.end_base[k] - window.begin};
+}
+
+// How far the samples reach past the domain, [lowest, highest] being their range (NaN aside).
+double reach_outside(const SamplingDomain& domain, double lowest, double highest) {
+  return std::max({domain.begin - lowest, highest - domain.end, 0.0});
+}
+void sample_range(const SampleRequest& request, double& lowest, double& highest) {
+  lowest = std::numeric_limits<double>::infinity();
+  highest = -lowest;
+  if (!request.positions) {
+    lowest = std::min(request.a, request.b);
+    highest = std::max(request.a, request.b);
+    return;
+  }
+  for (double t : *request.positions) {
+    if (t < lowest) lowest = t;
+    if (t > highest) highest = t;
+  }
+}
+
+// What float32 cannot carry, refused before any work: knots beyond its range or closer than its
+// pairs resolve (2^-40 of their distance from t_0, where a position inside the interval keeps
+// 8 bits), samples millions of periods from a periodic domain, and values (or the extended end
+
+void check_float32(const DeviceCurve& curve, const SampleRequest& request, int order, Extrapolation how) {
+  const auto refuse = [](const std::string& what) {
+    throw Error(ErrorKind::domain, "float32 cannot carry " + what + " (float64 can)");
+  };
+  if (!(curve.narrowest >= 1e-30 && curve.farthest_knot <= 1e30 && curve.narrowest >= 0x1p-40 * curve.farthest_knot)) {
+    refuse("knots " + format_number(curve.narrowest) + " apart up to " + format_number(curve.farthest_knot) +
+           " from t_0");
+  }
+  double lowest = 0, highest = 0;
+  sample_range(request, lowest, highest);
+  if (lowest > highest) return;  // no samples, or only NaN
+  const double period = curve.domain.end - curve.domain.begin;
+  const double outside = reach_outside(curve.domain, lowest, highest);
+  if (how == Extrapolation::periodic && outside > 0x1p20 * period) {
+    refuse("t = " + format_number(outside > highest - curve.domain.end ? lowest : highest) + ", " +
+           format_number(outside / period) + " periods from the domain");
+  }
+  const int k = std::min(order, curve.degree + 1);
+  const double extended = how == Extrapolation::extend ? outside : 0.0;
+  const double growth = std::pow(1.0 + extended / curve.end_width, std::max(curve.degree - order, 0));
+  const double bound = curve.coefficient_bound[static_cast<std::size_t>(k)] * growth;
+  if (!(bound <= 0x1p124)) {
+    refuse("derivative order " + std::to_string(order) + " of this spline over [" + format_number(lowest) + ", " +
+           format_number(highest) + "]: its values reach about " + format_number(bound));
+  }
+}
+
 }  // namespace
 
 CurveJob make_curve_job(const DeviceCurve& curve, const SampleRequest& request, int order,
-                        std::optional<Extrapolation> mode, bool tangents) {
+                        std::optional<Extrapolation> mode, bool tangents, Precision precision) {
   if (tangents && order != 0) {
     throw Error(ErrorKind::parameter,
                 "tangents come with the positions (derivative order 0), not order " + std::to_string(order));
@@ -53,7 +127,9 @@ CurveJob make_curve_job(const DeviceCurve& curve, const SampleRequest& request, 
   const std::span<const double> checked =
       job.explicit_positions ? *request.positions : std::span<const double>(ends, job.samples > 0 ? 2 : 0);
   const Extrapolation how = check_sampling(curve.domain, order, mode, checked);
+  if (precision == Precision::f32) check_float32(curve, request, order, how);
   job.mode = how == Extrapolation::error ? BSPLINE_MODE_EXTEND : static_cast<std::uint32_t>(how);
+  job.shader = shader_spline(curve, order, tangents, precision);
   if (!job.explicit_positions) {
     job.range_a = request.a;
     job.range_b = request.b;
@@ -64,20 +140,31 @@ CurveJob make_curve_job(const DeviceCurve& curve, const SampleRequest& request, 
 }
 
 template <typename Real>
-CurveRecord<Real> record_of(const CurveJob& job) {
+CurveRecord<Real> record_of(const CurveJob& job, std::size_t first) {
   const DeviceCurve& curve = *job.curve;
   const std::uint64_t last = job.samples > 1 ? job.samples - 1 : ~std::uint64_t{0};
   CurveRecord<Real> r{};
-  r.range_a = static_cast<Real>(job.range_a);
-  r.range_b = static_cast<Real>(job.range_b);
-  r.step = static_cast<Real>(job.step);
-  r.domain_a = static_cast<Real>(curve.domain.begin);
-  r.domain_b = static_cast<Real>(curve.domain.end);
-  r.degree = static_cast<std::uint32_t>(curve.degree);
+  if constexpr (std::is_same_v<Real, double>) {
+    r.range_a = job.range_a;
+    r.range_b = job.range_b;
+    r.step = job.step;
+    r.domain_a = curve.domain.begin;
+    r.domain_b = curve.domain.end;
+  } else {  // relative to t_0, the grid from the dispatch's first sample on
+    const double origin = curve.domain.begin;
+    r.range_a = pair_of(job.range_a - origin + static_cast<double>(first) * job.step);
+    r.range_b = pair_of(job.range_b - origin);
+    r.step = pair_of(job.step);
+    r.domain_a = pair_of(0.0);
+    r.domain_b = pair_of(curve.domain.end - origin);
+  }
+  r.degree = static_cast<std::uint32_t>(job.shader.degree);
   r.dimension = static_cast<std::uint32_t>(curve.dimension);
   r.intervals = static_cast<std::uint32_t>(curve.intervals);
-  r.knot_base = static_cast<std::uint32_t>(curve.knot_base);
-  r.coefficient_base = static_cast<std::uint32_t>(curve.coefficient_base);
+  r.knot_base = static_cast<std::uint32_t>(job.shader.knot_base);
+  r.coefficient_base = static_cast<std::uint32_t>(job.shader.coefficient_base);
+  r.tangent_coefficient_base = static_cast<std::uint32_t>(job.shader.tangent_coefficient_base);
+  r.end_base = static_cast<std::uint32_t>(job.shader.end_base);
   r.periodic = curve.domain.periodic ? 1u : 0u;
   r.extrapolation = job.mode;
   r.output_base = static_cast<std::uint32_t>(job.placement.output_base);
@@ -89,29 +176,39 @@ CurveRecord<Real> record_of(const CurveJob& job) {
   r.last_hi = static_cast<std::uint32_t>(last >> 32);
   return r;
 }
-template CurveRecord<float> record_of<float>(const CurveJob&);
-template CurveRecord<double> record_of<double>(const CurveJob&);
+template CurveRecord<float> record_of<float>(const CurveJob&, std::size_t);
+template CurveRecord<double> record_of<double>(const CurveJob&, std::size_t);
+
+void copy_positions(Precision precision, double origin, std::span<const double> t, void* to) {
+  if (precision == Precision::f64) {
+    std::copy(t.begin(), t.end(), static_cast<double*>(to));
+    return;
+  }
+  FloatPair* out = static_cast<FloatPair*>(to);
+  for (std::size_t i = 0; i < t.size(); ++i) out[i] = pair_of(t[i] - origin);
+}
 
 Specialization specialization(std::span<const CurveJob> jobs, const DispatchShape& shape) {
   const DeviceCurve& first = *jobs.front().curve;
   bool one_degree = true, one_dimension = true, one_mode = true, any_explicit = false, any_periodic = false;
   int max_degree = 1;
   std::size_t max_dimension = 1, samples = 0, intervals = 0;
+  const ShaderSpline& front = jobs.front().shader;
   for (const CurveJob& job : jobs) {
-    one_degree = one_degree && job.curve->degree == first.degree;
+    one_degree = one_degree && job.shader.degree == front.degree;
     one_dimension = one_dimension && job.curve->dimension == first.dimension;
     one_mode = one_mode && job.mode == jobs.front().mode;
     any_explicit = any_explicit || job.explicit_positions;
     any_periodic = any_periodic || job.curve->domain.periodic;
-    max_degree = std::max(max_degree, job.curve->degree);
+    max_degree = std::max(max_degree, job.shader.degree);
     max_dimension = std::max(max_dimension, job.curve->dimension);
     samples += job.samples;
     intervals += job.curve->intervals;
   }
   Specialization s;
-  s.degree = one_degree ? first.degree : 0;
+  s.degree = one_degree ? front.degree : 0;
   s.dimension = one_dimension ? static_cast<std::int32_t>(first.dimension) : 0;
-  s.derivative = shape.order;
+  s.derivative = front.order;
   s.workgroup = shape.workgroup;
   s.run = shape.run;
   s.max_degree = max_degree;

@@ -9,17 +9,11 @@
 #include <span>
 
 #include "bspline/spline.hpp"
+#include "bspline/vulkan/evaluator.hpp"
 #include "curve_record.hpp"
+#include "device_splines.hpp"
 
 namespace bspline::vulkan::detail {
-
-// A spline as the device holds it: its shape and where its knots and coefficients start in the
-// shared buffers.
-struct DeviceCurve {
-  int degree = 0;
-  std::size_t dimension = 0, intervals = 0, knot_base = 0, coefficient_base = 0;
-  SamplingDomain domain;
-};
 
 // The samples asked of one curve: `count` uniform ones over [a, b] (numpy.linspace's rule), or
 // the explicit `positions` (count = positions.size()).
@@ -34,8 +28,20 @@ struct CurvePlacement {
   std::size_t output_base = 0, stride = 1, tangent_base = 0, sample_start = 0;
 };
 
+// The spline the shader evaluates for a job: float64 the curve itself and the order (the
+// shader differences, as the CPU does); float32 the spline of f^(order), of degree n - order
+// (shaders/interface.h), at order 0.
+struct ShaderSpline {
+  int degree = 0, order = 0;
+  Window window;  // of the coefficient buffer to bind (device_splines.hpp); the bases count from it
+  std::size_t knot_base = 0, coefficient_base = 0;
+  std::size_t tangent_coefficient_base = 0;  // float32 with tangents: f''s
+  std::size_t end_base = 0;                  // float32: the end pieces (shaders/interface.h)
+};
+
 struct CurveJob {
   const DeviceCurve* curve = nullptr;
+  ShaderSpline shader;
   std::size_t samples = 0;
   double range_a = 0, range_b = 0, step = 0;  // the uniform grid (0 with explicit positions)
   bool explicit_positions = false;
@@ -43,19 +49,24 @@ struct CurveJob {
   CurvePlacement placement;
 };
 
-// Settles `request` for `curve`: bspline::check_sampling (order, mode, and under
-// Extrapolation::error the grid's ends or every position), and tangents only with order 0.
-// Throws Error(parameter) or Error(domain), in the library's words.
+// Settles `request` for `curve` in `precision`: bspline::check_sampling (order, mode, and under
+// Extrapolation::error the grid's ends or every position), tangents only with order 0, and in
+// float32 what it cannot carry (values or positions beyond float's range, knots closer than
+// float resolves, periodic samples millions of periods away). Throws Error(parameter) or
+// Error(domain), in the library's words.
 CurveJob make_curve_job(const DeviceCurve& curve, const SampleRequest& request, int order,
-                        std::optional<Extrapolation> mode, bool tangents);
+                        std::optional<Extrapolation> mode, bool tangents, Precision precision);
 
-// The record of `job` in the shader's precision.
+// The record of `job` in the shader's precision for a dispatch whose samples start at index
+// `first` of the job (float32 places its grid from there).
 template <typename Real>
-CurveRecord<Real> record_of(const CurveJob& job);
+CurveRecord<Real> record_of(const CurveJob& job, std::size_t first);
+
+// float32's explicit positions: the pairs of t - origin (float64: t), written to `to`.
+void copy_positions(Precision precision, double origin, std::span<const double> t, void* to);
 
 // What a dispatch is specialized for, beyond its jobs.
 struct DispatchShape {
-  int order = 0;
   bool tangents = false, batch = false, cpu_device = false;
   std::int32_t workgroup = 64, run = 1, lanes = 1;
   std::size_t dispatch_samples = 0;  // the dispatch's sample indices (a batch's with its gaps)

@@ -13,9 +13,22 @@
 
 namespace bspline::vulkan::detail {
 
+// float32's points: a float pair whose exact sum is the point minus the curve's origin t_0
+// (shaders/pairs.glsl). 8 bytes, as float64's double.
+struct alignas(8) FloatPair {
+  float hi = 0, lo = 0;
+};
+// The pair of x: hi the float nearest x, lo the float nearest the rest.
+inline FloatPair pair_of(double x) {
+  const float hi = static_cast<float>(x);
+  return {hi, static_cast<float>(x - static_cast<double>(hi))};
+}
+template <typename Real>
+using PointOf = std::conditional_t<std::is_same_v<Real, double>, double, FloatPair>;
+
 template <typename Real>
 struct CurveRecord {
-  BSPLINE_CURVE_FIELDS(Real, std::uint32_t)
+  BSPLINE_CURVE_FIELDS(PointOf<Real>, std::uint32_t)
 };
 
 // The push constants: a single curve's record, then the dispatch's fields.
@@ -28,15 +41,17 @@ struct PushConstants {
 // std430 (storage buffers and push constants) lays out scalars at their own alignment and a
 // struct at its largest member's: with the reals first, that is C++'s layout. These asserts
 // fail where a field is added to interface.h without its count, or in an order that pads.
+// (float32's pair is a vec2, 8 bytes aligned to 8, as FloatPair.)
 template <typename Real>
 constexpr std::size_t std430_record_bytes() {
-  const std::size_t bytes = BSPLINE_CURVE_REALS * sizeof(Real) + BSPLINE_CURVE_UINTS * 4;
-  return (bytes + alignof(Real) - 1) / alignof(Real) * alignof(Real);
+  const std::size_t bytes = BSPLINE_CURVE_POINTS * 8 + BSPLINE_CURVE_UINTS * 4;
+  return (bytes + 7) / 8 * 8;
 }
 template <typename Real>
 constexpr bool matches_std430() {
-  return std::is_standard_layout_v<CurveRecord<Real>> && sizeof(CurveRecord<Real>) == std430_record_bytes<Real>() &&
-         offsetof(CurveRecord<Real>, degree) == BSPLINE_CURVE_REALS * sizeof(Real) &&
+  return std::is_standard_layout_v<CurveRecord<Real>> && sizeof(PointOf<Real>) == 8 &&
+         sizeof(CurveRecord<Real>) == std430_record_bytes<Real>() &&
+         offsetof(CurveRecord<Real>, degree) == BSPLINE_CURVE_POINTS * 8 &&
          offsetof(PushConstants<Real>, count) == std430_record_bytes<Real>() &&
          sizeof(PushConstants<Real>) <= 128;  // what Vulkan guarantees of push constants
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <utility>
 #include <string>
 
 #include "bspline/error.hpp"
@@ -43,18 +44,10 @@ Dispatcher::Dispatcher(const Context& context, std::span<const Spline> splines, 
       options_(resolved(options, checked_device(context, precision), batch)),
       kernel_(context, precision, shader) {
   if (splines.empty()) throw Error(ErrorKind::parameter, "a batch needs at least one spline");
-  std::vector<double> knots, coefficients;
-  for (const Spline& spline : splines) {
-    curves_.push_back({spline.degree(), spline.dimension(), spline.intervals(), knots.size(), coefficients.size(),
-                       spline.sampling_domain()});
-    knots.insert(knots.end(), spline.knots().begin(), spline.knots().end());
-    coefficients.insert(coefficients.end(), spline.coefficients().begin(), spline.coefficients().end());
-  }
-  if (std::max(knots.size(), coefficients.size()) > std::numeric_limits<std::uint32_t>::max()) {
-    throw Error(ErrorKind::parameter, "the splines' knots and coefficients exceed 2^32 values");
-  }
-  knots_ = upload(context, precision, knots);
-  coefficients_ = upload(context, precision, coefficients);
+  DeviceSplines uploaded = upload_splines(context, splines, precision);
+  curves_ = std::move(uploaded.curves);
+  knots_ = std::move(uploaded.knots);
+  coefficients_ = std::move(uploaded.coefficients);
 
   const VolkDeviceTable& vk = context.table();
   const VkDevice device = context.device();
@@ -84,10 +77,9 @@ std::int32_t Dispatcher::lanes(std::size_t samples, std::size_t intervals) const
   return interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size, samples, intervals);
 }
 
-DispatchShape Dispatcher::shape(int order, bool tangents, std::int32_t lanes, std::size_t dispatch_samples,
+DispatchShape Dispatcher::shape(bool tangents, std::int32_t lanes, std::size_t dispatch_samples,
                                 std::size_t target_base) const {
-  return {.order = order,
-          .tangents = tangents,
+  return {.tangents = tangents,
           .batch = batch_,
           .cpu_device = context_->info().type == VK_PHYSICAL_DEVICE_TYPE_CPU,
           .workgroup = static_cast<std::int32_t>(options_.workgroup_size),
@@ -97,7 +89,7 @@ DispatchShape Dispatcher::shape(int order, bool tangents, std::int32_t lanes, st
           .target_base = target_base};
 }
 
-Bindings Dispatcher::bindings(VkDescriptorBufferInfo values, VkBuffer positions, VkBuffer curves,
+Bindings Dispatcher::bindings(VkDescriptorBufferInfo values, Window window, VkBuffer positions, VkBuffer curves,
                               VkBuffer group_curves) const {
   const VkBuffer knots = knots_.handle();
   auto whole = [&](VkBuffer buffer) {
@@ -105,7 +97,9 @@ Bindings Dispatcher::bindings(VkDescriptorBufferInfo values, VkBuffer positions,
   };
   Bindings b{};
   b[BSPLINE_BINDING_KNOTS] = whole(knots);
-  b[BSPLINE_BINDING_COEFFICIENTS] = whole(coefficients_.handle());
+  const VkDeviceSize real = real_size();
+  b[BSPLINE_BINDING_COEFFICIENTS] = {coefficients_.handle(), window.begin * real,
+                                     std::max<VkDeviceSize>((window.end - window.begin) * real, real)};
   b[BSPLINE_BINDING_POSITIONS] = whole(positions);
   b[BSPLINE_BINDING_VALUES] = values;
   b[BSPLINE_BINDING_CURVES] = whole(curves);
@@ -120,13 +114,13 @@ void Dispatcher::check_offset(VkDeviceSize offset) const {
   }
 }
 
-Target Dispatcher::target(VkBuffer buffer, VkDeviceSize offset, VkDeviceSize end, VkBuffer curves,
+Target Dispatcher::target(VkBuffer buffer, VkDeviceSize offset, VkDeviceSize end, Window window, VkBuffer curves,
                           VkBuffer group_curves) {
   const std::size_t real = real_size();
   const VkDeviceSize alignment = std::max<VkDeviceSize>(context_->info().min_storage_buffer_offset_alignment, 1);
   const VkDeviceSize base = offset / alignment * alignment;
   const VkDeviceSize range = std::max<VkDeviceSize>(end - base, real);
-  const auto key = std::make_tuple(buffer, base, range, curves);
+  const auto key = std::make_tuple(buffer, base, range, curves, window.begin);
   auto found = sets_.find(key);
   if (found == sets_.end()) {
     VkDescriptorSet set = VK_NULL_HANDLE;
@@ -136,7 +130,7 @@ Target Dispatcher::target(VkBuffer buffer, VkDeviceSize offset, VkDeviceSize end
     } else {
       set = kernel_.allocate_set();
     }
-    kernel_.write_set(set, bindings({buffer, base, range}, VK_NULL_HANDLE, curves, group_curves));
+    kernel_.write_set(set, bindings({buffer, base, range}, window, VK_NULL_HANDLE, curves, group_curves));
     found = sets_.emplace(key, set).first;
   }
   return {found->second, static_cast<std::size_t>((offset - base) / real)};

@@ -19,6 +19,7 @@
 #include "bspline/vulkan/evaluator.hpp"
 #include "bspline/vulkan/owned.hpp"
 #include "curve_job.hpp"
+#include "device_splines.hpp"
 #include "kernel.hpp"
 
 namespace bspline::vulkan::detail {
@@ -32,7 +33,7 @@ struct Target {
 
 class Dispatcher {
  public:
-  // Uploads the splines (one after the other in two shared buffers) and resolves `options`
+  // Uploads the splines (device_splines.hpp) and resolves `options`
   // (a batch keeps shorter runs on CPU devices). Throws VulkanError(unsupported) for f64 on a
   // device without shaderFloat64, Error(parameter) for no splines or more than 2^32 values,
   // and VulkanError for a failed Vulkan call.
@@ -54,19 +55,21 @@ class Dispatcher {
   // The shader's LANES for a dispatch of `samples` over curves of `intervals` in all.
   std::int32_t lanes(std::size_t samples, std::size_t intervals) const;
   // The shape of a dispatch with these settings (run, workgroup and device from the options).
-  DispatchShape shape(int order, bool tangents, std::int32_t lanes, std::size_t dispatch_samples,
+  DispatchShape shape(bool tangents, std::int32_t lanes, std::size_t dispatch_samples,
                       std::size_t target_base) const;
 
   // Throws Error(parameter) for a buffer offset that is not a multiple of the value size.
   void check_offset(VkDeviceSize offset) const;
-  // The bindings with `values` (and, where given, explicit positions and a batch's tables);
-  // the rest bound to the knots, which the shader then does not read.
-  Bindings bindings(VkDescriptorBufferInfo values, VkBuffer positions = VK_NULL_HANDLE,
+  // The bindings with `values`, the coefficients' `window` (a job's ShaderSpline), and where
+  // given explicit positions and a batch's tables; the rest bound to the knots, which the
+  // shader then does not read.
+  Bindings bindings(VkDescriptorBufferInfo values, Window window, VkBuffer positions = VK_NULL_HANDLE,
                     VkBuffer curves = VK_NULL_HANDLE, VkBuffer group_curves = VK_NULL_HANDLE) const;
-  // The descriptor set for writing bytes [offset, end) of `buffer` (with a batch's tables),
-  // made once per distinct range and tables and reused. The caller has checked the offset.
-  Target target(VkBuffer buffer, VkDeviceSize offset, VkDeviceSize end, VkBuffer curves = VK_NULL_HANDLE,
-                VkBuffer group_curves = VK_NULL_HANDLE);
+  // The descriptor set for writing bytes [offset, end) of `buffer` with the coefficients'
+  // `window` (and a batch's tables), made once per distinct range, window and tables and
+  // reused. The caller has checked the offset.
+  Target target(VkBuffer buffer, VkDeviceSize offset, VkDeviceSize end, Window window,
+                VkBuffer curves = VK_NULL_HANDLE, VkBuffer group_curves = VK_NULL_HANDLE);
   // Drops the sets naming `buffer` (as target or table); they are rewritten before reuse.
   void forget(VkBuffer buffer);
   // A descriptor set of the kernel's layout, for the caller to write.
@@ -93,8 +96,9 @@ class Dispatcher {
   Owned<VkCommandPool> command_pool_;  // its command buffers are freed with it
   VkCommandBuffer command_ = VK_NULL_HANDLE;
   Owned<VkFence> fence_;
-  // (target buffer, descriptor base, range, curve table) -> its set; forget() moves sets to spare_.
-  std::map<std::tuple<VkBuffer, VkDeviceSize, VkDeviceSize, VkBuffer>, VkDescriptorSet> sets_;
+  // (target buffer, descriptor base, range, curve table, window) -> its set; forget() moves
+  // sets to spare_.
+  std::map<std::tuple<VkBuffer, VkDeviceSize, VkDeviceSize, VkBuffer, std::size_t>, VkDescriptorSet> sets_;
   std::vector<VkDescriptorSet> spare_;
 };
 

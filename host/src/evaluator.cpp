@@ -26,13 +26,13 @@ struct Evaluator::Impl {
   template <typename AnySink>
   void uniform(std::size_t count, double a, double b, int order, std::optional<Extrapolation> mode,
                const AnySink& sink) {
-    const detail::CurveJob job = make_curve_job(curve(), {.count = count, .a = a, .b = b}, order, mode, false);
-    stream.run(job, order, {}, detail::Sink{sink});
+    const detail::CurveJob job = make_curve_job(curve(), {.count = count, .a = a, .b = b}, order, mode, false, dispatcher.precision());
+    stream.run(job, {}, detail::Sink{sink});
   }
   template <typename AnySink>
   void at(std::span<const double> t, int order, std::optional<Extrapolation> mode, const AnySink& sink) {
-    const detail::CurveJob job = make_curve_job(curve(), {.positions = t}, order, mode, false);
-    stream.run(job, order, t, detail::Sink{sink});
+    const detail::CurveJob job = make_curve_job(curve(), {.positions = t}, order, mode, false, dispatcher.precision());
+    stream.run(job, t, detail::Sink{sink});
   }
 
   detail::Dispatcher dispatcher;
@@ -89,6 +89,14 @@ void Evaluator::evaluate_at(std::span<const double> t, int order, std::optional<
   impl_->at(t, order, mode, sink);
 }
 
+void Evaluator::check_uniform(std::size_t count, double a, double b, int order,
+                              std::optional<Extrapolation> mode) const {
+  make_curve_job(impl_->curve(), {.count = count, .a = a, .b = b}, order, mode, false, precision());
+}
+void Evaluator::check_at(std::span<const double> t, int order, std::optional<Extrapolation> mode) const {
+  make_curve_job(impl_->curve(), {.positions = t}, order, mode, false, precision());
+}
+
 std::vector<double> Evaluator::evaluate_at(std::span<const double> t, int order, std::optional<Extrapolation> mode) {
   const std::size_t d = dimension();
   std::vector<double> out(t.size() * d);
@@ -115,16 +123,17 @@ Placement Evaluator::record(VkCommandBuffer command, const RecordTarget& target,
   detail::Dispatcher& dispatcher = impl_->dispatcher;
   detail::Dispatcher::check_samples(count, chunk_samples(), std::to_string(count) + " samples");
   detail::CurveJob job =
-      make_curve_job(impl_->curve(), {.count = count, .a = a, .b = b}, order, mode, target.tangents);
+      make_curve_job(impl_->curve(), {.count = count, .a = a, .b = b}, order, mode, target.tangents,
+                     dispatcher.precision());
   dispatcher.check_offset(target.offset);
   const Placement where = placement(target, count);
   if (count == 0) return where;
   const std::size_t real = dispatcher.real_size();
   job.placement.stride = where.stride / real;
   job.placement.tangent_base = target.tangents ? (where.tangents - target.offset) / real : 0;
-  const detail::Target bound = dispatcher.target(target.buffer, target.offset, where.end);
-  const detail::DispatchShape shape = dispatcher.shape(
-      order, target.tangents, dispatcher.lanes(count, impl_->curve().intervals), count, bound.target_base);
+  const detail::Target bound = dispatcher.target(target.buffer, target.offset, where.end, job.shader.window);
+  const detail::DispatchShape shape =
+      dispatcher.shape(target.tangents, dispatcher.lanes(count, impl_->curve().intervals), count, bound.target_base);
   const detail::Dispatch dispatch{.constants = specialization({&job, 1}, shape),
                                   .single = &job,
                                   .count = count,

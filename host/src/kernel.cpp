@@ -5,12 +5,6 @@
 #include <iterator>
 #include <utility>
 
-#include "evaluate_blocks_f32.h"
-#include "evaluate_blocks_f64.h"
-#include "evaluate_f32.h"
-#include "evaluate_f64.h"
-#include "write_only_f32.h"
-#include "write_only_f64.h"
 
 namespace bspline::vulkan::detail {
 namespace {
@@ -78,71 +72,9 @@ void run_once(const Context& context, VkCommandBuffer command, VkFence fence,
 }
 
 Kernel::Kernel(const Context& context, Precision precision, Shader shader)
-    : context_(&context), precision_(precision) {
-  const VolkDeviceTable& vk = context.table();
-  const VkDevice device = context.device();
-  const bool f64 = precision == Precision::f64;
-  auto make_module = [&](const std::uint32_t* code, std::size_t size) {
-    VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    info.codeSize = size;
-    info.pCode = code;
-    VkShaderModule module = VK_NULL_HANDLE;
-    check(vk.vkCreateShaderModule(device, &info, nullptr, &module), "vkCreateShaderModule");
-    return Owned<VkShaderModule>(device, module, vk.vkDestroyShaderModule);
-  };
-  if (shader == Shader::write_only) {
-    module_ = f64 ? make_module(write_only_f64, sizeof write_only_f64) : make_module(write_only_f32, sizeof write_only_f32);
-  } else {
-    module_ = f64 ? make_module(evaluate_f64, sizeof evaluate_f64) : make_module(evaluate_f32, sizeof evaluate_f32);
-    blocks_module_ = f64 ? make_module(evaluate_blocks_f64, sizeof evaluate_blocks_f64)
-                         : make_module(evaluate_blocks_f32, sizeof evaluate_blocks_f32);
-  }
+    : context_(&context), precision_(precision), program_(&context.pipelines().program(precision, shader)) {}
 
-  VkDescriptorSetLayoutBinding bindings[BSPLINE_BINDING_COUNT];
-  for (std::uint32_t b = 0; b < BSPLINE_BINDING_COUNT; ++b) {
-    bindings[b] = {b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
-  }
-  VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  set_info.bindingCount = BSPLINE_BINDING_COUNT;
-  set_info.pBindings = bindings;
-  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
-  check(vk.vkCreateDescriptorSetLayout(device, &set_info, nullptr, &set_layout), "vkCreateDescriptorSetLayout");
-  set_layout_ = Owned<VkDescriptorSetLayout>(device, set_layout, vk.vkDestroyDescriptorSetLayout);
-  VkPushConstantRange range{
-      VK_SHADER_STAGE_COMPUTE_BIT, 0,
-      static_cast<std::uint32_t>(f64 ? sizeof(PushConstants<double>) : sizeof(PushConstants<float>))};
-  VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  layout_info.setLayoutCount = 1;
-  layout_info.pSetLayouts = &set_layout;
-  layout_info.pushConstantRangeCount = 1;
-  layout_info.pPushConstantRanges = &range;
-  VkPipelineLayout pipeline_layout = VK_NULL_HANDLE;
-  check(vk.vkCreatePipelineLayout(device, &layout_info, nullptr, &pipeline_layout), "vkCreatePipelineLayout");
-  pipeline_layout_ = Owned<VkPipelineLayout>(device, pipeline_layout, vk.vkDestroyPipelineLayout);
-}
-
-VkPipeline Kernel::pipeline(const Specialization& constants) {
-  const auto found = pipelines_.find(constants);
-  if (found != pipelines_.end()) return found->second.get();
-  const auto start = std::chrono::steady_clock::now();
-  // Constant id i is the i-th int of Specialization (curve_record.hpp asserts it).
-  VkSpecializationMapEntry entries[BSPLINE_SPEC_COUNT];
-  for (std::uint32_t i = 0; i < BSPLINE_SPEC_COUNT; ++i) entries[i] = {i, i * 4, 4};
-  VkSpecializationInfo specialization{BSPLINE_SPEC_COUNT, entries, BSPLINE_SPEC_COUNT * 4, &constants};
-  VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-  info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  info.stage.module = constants.vec4_blocks != 0 && blocks_module_ ? blocks_module_.get() : module_.get();
-  info.stage.pName = "main";
-  info.stage.pSpecializationInfo = &specialization;
-  info.layout = pipeline_layout_.get();
-  VkPipeline pipeline = VK_NULL_HANDLE;
-  check(vk().vkCreateComputePipelines(device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline),
-        "vkCreateComputePipelines");
-  pipelines_.emplace(constants, Owned<VkPipeline>(device(), pipeline, vk().vkDestroyPipeline));
-  pipeline_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return pipeline;
-}
+VkPipeline Kernel::pipeline(const Specialization& constants) { return program_->pipeline(constants, pipeline_seconds_); }
 
 VkDescriptorSet Kernel::allocate_set() {
   if (sets_left_ == 0) {
@@ -159,7 +91,7 @@ VkDescriptorSet Kernel::allocate_set() {
   VkDescriptorSetAllocateInfo allocate{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
   allocate.descriptorPool = pools_.back().get();
   allocate.descriptorSetCount = 1;
-  const VkDescriptorSetLayout layout = set_layout_.get();
+  const VkDescriptorSetLayout layout = program_->set_layout();
   allocate.pSetLayouts = &layout;
   VkDescriptorSet set = VK_NULL_HANDLE;
   check(vk().vkAllocateDescriptorSets(device(), &allocate, &set), "vkAllocateDescriptorSets");
@@ -184,7 +116,7 @@ template <typename Real>
 void Kernel::push(VkCommandBuffer command, const Dispatch& dispatch) const {
   PushConstants<Real> push{};
   if (dispatch.single != nullptr) {  // the shader adds target_base to a batch's records only
-    push.curve = record_of<Real>(*dispatch.single);
+    push.curve = record_of<Real>(*dispatch.single, dispatch.first);
     push.curve.output_base += static_cast<std::uint32_t>(dispatch.target_base);
     push.curve.tangent_base += static_cast<std::uint32_t>(dispatch.target_base);
   }
@@ -194,14 +126,14 @@ void Kernel::push(VkCommandBuffer command, const Dispatch& dispatch) const {
   push.first_hi = static_cast<std::uint32_t>(first >> 32);
   push.target_base = static_cast<std::uint32_t>(dispatch.target_base);
   push.curves = static_cast<std::uint32_t>(dispatch.curves);
-  vk().vkCmdPushConstants(command, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+  vk().vkCmdPushConstants(command, program_->pipeline_layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
 }
 
 void Kernel::record_dispatch(VkCommandBuffer command, VkDescriptorSet set, const Dispatch& dispatch) {
   const VolkDeviceTable& table = vk();
   const Specialization& constants = dispatch.constants;
   table.vkCmdBindPipeline(command, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline(constants));
-  const VkPipelineLayout layout = pipeline_layout_.get();
+  const VkPipelineLayout layout = program_->pipeline_layout();
   table.vkCmdBindDescriptorSets(command, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0, nullptr);
   if (precision_ == Precision::f64) {
     push<double>(command, dispatch);

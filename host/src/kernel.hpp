@@ -1,7 +1,6 @@
-// The compute shader and what belongs to it: its modules, descriptor set layout (the bindings
-// of shaders/interface.h), pipeline layout and push constants, pipelines cached by their
-// specialization constants, and descriptor sets from pools that grow. Internal to host/src
-// (it includes volk.h).
+// The compute shader as one evaluator or batch uses it: its program (modules, layouts and
+// pipelines, shared by the context: pipeline_store.hpp), the push constants, and descriptor
+// sets from pools that grow. Internal to host/src (it includes volk.h).
 #pragma once
 
 #include <volk.h>
@@ -21,6 +20,7 @@
 #include "bspline/vulkan/owned.hpp"
 #include "curve_job.hpp"
 #include "curve_record.hpp"
+#include "pipeline_store.hpp"
 
 namespace bspline::vulkan::detail {
 
@@ -38,16 +38,12 @@ struct Dispatch {
   std::size_t curves = 0;
 };
 
-// The shader a Kernel runs: the evaluation, or (for the benchmark) one that only writes as
-// many values, the device's write bound.
-enum class Shader { evaluate, write_only };
-
 class Kernel {
  public:
   Kernel(const Context& context, Precision precision, Shader shader);
 
-  // The pipeline for these constants, created on first use (its time added to
-  // pipeline_seconds()).
+  // The pipeline for these constants, created on first use in the context (its time added to
+  // this kernel's pipeline_seconds()).
   VkPipeline pipeline(const Specialization& constants);
   // A descriptor set of the layout, from pools that grow; it lives as long as the Kernel.
   VkDescriptorSet allocate_set();
@@ -67,13 +63,9 @@ class Kernel {
 
   const Context* context_;
   Precision precision_;
-  Owned<VkShaderModule> module_;
-  Owned<VkShaderModule> blocks_module_;  // evaluate.comp with BSPLINE_VEC4_BLOCKS
-  Owned<VkDescriptorSetLayout> set_layout_;
-  Owned<VkPipelineLayout> pipeline_layout_;
+  Program* program_;  // the context's
   std::vector<Owned<VkDescriptorPool>> pools_;  // destroying a pool frees its sets
   std::uint32_t sets_left_ = 0;                 // in pools_.back()
-  std::map<Specialization, Owned<VkPipeline>> pipelines_;
   double pipeline_seconds_ = 0;
 };
 

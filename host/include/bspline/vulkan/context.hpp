@@ -24,6 +24,10 @@ struct VolkDeviceTable;  // volk's device function table (host/src only)
 
 namespace bspline::vulkan {
 
+namespace detail {
+class PipelineStore;  // the compute pipelines its evaluators share (host/src only)
+}  // namespace detail
+
 // Why a Vulkan operation failed, for callers that fall back (e.g. to the CPU).
 enum class Failure {
   no_loader,      // the Vulkan loader library cannot be loaded
@@ -125,6 +129,8 @@ class Context {
   bool adopted() const noexcept { return adopted_; }
   // Device-level functions (volk's table; its definition is in host/src, not installed).
   const VolkDeviceTable& table() const noexcept { return *table_; }
+  // The compute pipelines every evaluator and batch of this context shares (host/src only).
+  detail::PipelineStore& pipelines() const noexcept { return *pipelines_; }
   const VkPhysicalDeviceMemoryProperties& memory() const noexcept { return memory_; }
 
   // A memory type among `allowed` bits with all of `required`, preferring those with all of
@@ -142,6 +148,7 @@ class Context {
   Owned<VkDebugUtilsMessengerEXT, VkInstance> messenger_;
   std::unique_ptr<VolkDeviceTable> table_;
   OwnedRoot<VkDevice> owned_device_;
+  std::unique_ptr<detail::PipelineStore> pipelines_;  // destroyed before the device
   VkInstance instance_ = VK_NULL_HANDLE;
   VkPhysicalDevice physical_device_ = VK_NULL_HANDLE;
   VkDevice device_ = VK_NULL_HANDLE;

@@ -108,6 +108,11 @@ class Evaluator {
   void evaluate_at(std::span<const double> t, int order, std::optional<Extrapolation> mode, const SampleSink& sink);
   void evaluate_at(std::span<const double> t, int order, std::optional<Extrapolation> mode,
                    const FloatSampleSink& sink);
+  // What evaluate_uniform and evaluate_at refuse before any work (the order, the mode, and in
+  // float32 what it cannot carry: values beyond its range, say), thrown without evaluating:
+  // Error(parameter) or Error(domain). Lets a caller settle a job before it writes anything.
+  void check_uniform(std::size_t count, double a, double b, int order, std::optional<Extrapolation> mode) const;
+  void check_at(std::span<const double> t, int order, std::optional<Extrapolation> mode) const;
   // Collects evaluate_at into a vector (t.size() x dimension).
   std::vector<double> evaluate_at(std::span<const double> t, int order = 0, std::optional<Extrapolation> mode = {});
 
