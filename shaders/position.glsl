@@ -187,8 +187,12 @@ REAL advance_anchor(CurveRecord curve, uint g) {
   return anchor_position;
 }
 // Sample g placed exactly in the cached span's frame (after the cache moved to another span, or
-// where span_position left it unplaced).
-REAL rebase(CurveRecord curve, uint g, REAL x, inout bool outside) { return exact_span_position(curve, g, outside); }
+// where span_position left it unplaced). A uniform grid that extends (a specialization: no rule
+// moves its samples) steps from the anchor's pair instead, a third of the work.
+REAL rebase(CurveRecord curve, uint g, REAL x, inout bool outside) {
+  if (EXPLICIT == 0 && EXTRAPOLATION == int(EXTEND) && anchor_sample != 0xffffffffu) return advance_anchor(curve, g);
+  return exact_span_position(curve, g, outside);
+}
 
 // Searches sample g's span, loads it into the cache unless it is there, and gives its position.
 uint locate(CurveRecord curve, uint g, int n, int d, uint first_span, uint last_span, inout uint cached_span,
