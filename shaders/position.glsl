@@ -145,17 +145,22 @@ uint anchor_sample = 0xffffffffu;
 REAL anchor_position = REAL(0);
 vec2 anchor_point = vec2(0.0);  // the anchor's pair, t - t_0
 
+// Sample g, at u in the cached span's frame and at the pair x, becomes the anchor (grids only;
+// none where the rule moved it).
+void set_anchor(uint g, REAL u, vec2 x, bool moved) {
+  if (EXPLICIT != 0) return;
+  anchor_sample = moved ? 0xffffffffu : g;
+  anchor_position = u;
+  anchor_point = x;
+}
+
 // Sample g's position in the cached span's frame, t - l_j, placed exactly (and made the anchor
 // where its neighbours may follow it).
 REAL exact_span_position(CurveRecord curve, uint g, out bool outside) {
   bool moved;
   const vec2 x = exact_position(curve, g, outside, moved);
   const REAL u = pair_difference(x, span_left);
-  if (EXPLICIT == 0) {
-    anchor_sample = moved ? 0xffffffffu : g;
-    anchor_position = u;
-    anchor_point = x;
-  }
+  set_anchor(g, u, x, moved);
   return u;
 }
 
@@ -206,11 +211,7 @@ uint locate(CurveRecord curve, uint g, int n, int d, uint first_span, uint last_
   if (j != cached_span) load_span(curve, j, n, d);
   cached_span = j;
   x = pair_difference(t, span_left);
-  if (EXPLICIT == 0) {
-    anchor_sample = moved ? 0xffffffffu : g;
-    anchor_position = x;
-    anchor_point = t;
-  }
+  set_anchor(g, x, t, moved);
   return j;
 }
 

@@ -222,13 +222,13 @@ Measured measure(const Context& context, int first_degree, int last_degree, cons
           const bool periodic = boundary.kind == Boundary::Kind::periodic;
           const Spline spline = interpolate({domain.t, smooth_values(domain.t, d, periodic), d}, degree, boundary);
           Evaluator evaluator(context, spline, Precision::f32);
-          const auto carried = [&](const Samples& s, int order, Extrapolation mode) {
+          const auto carried = [&](const std::vector<double>& t, int order, Extrapolation mode) {
             try {
-              evaluator.check_at(positions_of(s).t, order, mode);
+              evaluator.check_at(t, order, mode);
               return true;
             } catch (const Error& e) {  // refused: only where f^(k) nears float's range
-              std::vector<double> exact(positions_of(s).t.size() * d);
-              spline.evaluate(positions_of(s).t, exact, order, mode);
+              std::vector<double> exact(t.size() * d);
+              spline.evaluate(t, exact, order, mode);
               double largest = 0;
               for (double v : exact) largest = std::isfinite(v) ? std::max(largest, std::abs(v)) : largest;
               EXPECT_GT(largest, 1e30) << e.what();
@@ -244,7 +244,7 @@ Measured measure(const Context& context, int first_degree, int last_degree, cons
               for (int order = 0; order <= degree; ++order) {
                 if (mode != modes.front() && (s.name != "grid" || order > 1)) continue;
                 if (few && ((order > 1 && order < degree) || s.name == "dense")) continue;
-                if (!carried(s, order, mode)) continue;
+                if (!carried(t.t, order, mode)) continue;
                 const double error = worst_error(spline, t, run(evaluator, s, order, mode), order, mode);
                 double& worst = measured.by_domain[domain.name];
                 worst = std::max(worst, error);
