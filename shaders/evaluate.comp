@@ -55,7 +55,7 @@ layout(constant_id = BSPLINE_SPEC_ANY_PERIODIC) const int ANY_PERIODIC = 1;
 // pipeline's creation on the block code even where a constant leaves it out.
 // float32 evaluates its end spans' pieces in Taylor form (near_an_end).
 #ifdef BSPLINE_FLOAT64
-const bool TAYLOR_ENDS = false;
+const bool TAYLOR_ENDS = true;
 #else
 const bool TAYLOR_ENDS = true;
 #endif
@@ -257,6 +257,7 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
   if (first_sample >= job.count) return;
   uint curve_index = BATCH != 0 ? curve_of(first_sample) : 0u;
   CurveRecord curve = load_curve(curve_index);
+  split_step(curve);
   uint next_start = curve_end(curve);  // where the batch's next curve (or a gap) begins
   // This run's samples on this curve: the dispatch's, and the curve's in a batch (one comparison
   // a sample instead of three).
@@ -305,7 +306,7 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
         }
         if (unplaced) {  // float32: the sample the step did not place, placed exactly
           unplaced = false;
-          x = rebase(curve, g, x, outside);
+          x = rebase(curve, g, j, x, outside);
           inside = outside || (x >= span_begin(n) && (x < span_end(n) || j == last_span));
           if (inside) continue;
         }
@@ -313,10 +314,11 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
         if (wrote) walked = 0;
         if (run_done || j == last_span || !(x >= span_end(n)) || walked == WALK) break;
         ++walked;
+        follow_frame(curve, j);
         ++j;
         next_span(curve, j, n, d);
         cached_span = j;
-        x = rebase(curve, g, x, outside);
+        x = rebase(curve, g, j, x, outside);
         inside = x < span_end(n) || j == last_span;  // x >= span_begin(n), the knot just passed
       }
       if (run_done) break;
@@ -328,6 +330,7 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
       curve = load_curve(++curve_index);
       next_start = curve_end(curve);
     }
+    split_step(curve);
     run_end = min(s_end, samples_before(first_sample, min(job.count, next_start)));
     if (g < curve.sample_start) return;  // a gap: the rest of this run is one
     cached_span = none;

@@ -30,14 +30,6 @@ vec2 pair_sum(vec2 a, vec2 b) {
   return normalized(s.x, e);
 }
 
-// a - b rounded to one float: the hi parts' difference is exact where they are close (Sterbenz),
-// so a position inside a span keeps its digits however large t and the knot are.
-float pair_difference(vec2 a, vec2 b) {
-  const vec2 d = two_sum(a.x, -b.x);
-  precise float r = d.x + (d.y + (a.y - b.y));
-  return r;
-}
-
 // Comparisons of normalized pairs.
 bool pair_less(vec2 a, vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
 bool pair_less_equal(vec2 a, vec2 b) { return a.x < b.x || (a.x == b.x && a.y <= b.y); }
@@ -52,20 +44,17 @@ void add_products(inout vec2 sum, float piece, float s1, float s0) {
   add_term(sum, low);
 }
 
-// k * s for an integer k: k in pieces of 12 bits (`pieces` of them, from the top: 3 for any
-// k < 2^32, 2 for k < 2^24) and s.x in two of 12, whose products floats hold exactly, summed
-// without loss; k * s.lo only rounds in the tail.
-vec2 pair_multiple_in(vec2 s, uint k, int pieces) {
+// k * s for any k < 2^32: k in three pieces of 12 bits (times powers of 2) and s.x in two of
+// 12, whose products floats hold exactly, summed without loss; k * s.lo only rounds in the tail.
+vec2 pair_multiple(vec2 s, uint k) {
   const float s1 = uintBitsToFloat(floatBitsToUint(s.x) & 0xfffff000u);
   precise float s0 = s.x - s1;
   vec2 sum = vec2(0.0);
-  if (pieces > 2) add_products(sum, float(k >> 24u) * 16777216.0, s1, s0);
+  add_products(sum, float(k >> 24u) * 16777216.0, s1, s0);
   add_products(sum, float((k >> 12u) & 0xfffu) * 4096.0, s1, s0);
   add_products(sum, float(k & 0xfffu), s1, s0);
   precise float tail = sum.y + float(k) * s.y;
   return normalized(sum.x, tail);
 }
-vec2 pair_multiple(vec2 s, uint k) { return pair_multiple_in(s, k, 3); }
-vec2 pair_multiple_small(vec2 s, uint k) { return pair_multiple_in(s, k, 2); }  // k < 2^24
 
 #endif

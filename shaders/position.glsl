@@ -1,10 +1,12 @@
 // evaluate.comp's sample positions: where sample g of a curve lies after the extrapolation rule,
 // in the frame of the cached span (shaders/span_cache.glsl). float64 works with t itself, as the
-// CPU does. float32 works in the span's frame, t - l_j, from float pairs: the first sample after
-// a search or a step to the next span is placed exactly (`exact_position`: the grid's index
-// times the step, or the explicit t, as pairs); the samples after it in the same span by adding
-// their index difference times the step to it, one float operation as cheap as float64's grid
-// formula, and exact to a few units of float's rounding of the span's width. Included by
+// CPU does. float32 works in the span's frame, t - l_j, from float pairs: a sample after a search
+// (or one a rule moves, or an explicit t) is placed exactly (`exact_position`: the grid's index
+// times the step, or the explicit t, as pairs) and becomes the anchor; the grid's samples after
+// it follow from the anchor by their index difference times the step, a few float operations,
+// exact to about a unit of float's rounding of the span's width. The anchor's position is a pair
+// that moves with the cache from span to span (`follow_frame`: less the width it leaves, as a
+// pair from the host), so it keeps its digits over any number of spans. Included by
 // evaluate.comp after the span cache.
 #ifndef BSPLINE_POSITION_GLSL
 #define BSPLINE_POSITION_GLSL
@@ -79,9 +81,11 @@ REAL block_position(CurveRecord curve, uint g) {
   bool outside;
   return sample_position(curve, g, outside);
 }
-REAL advance_anchor(CurveRecord curve, uint g) { return block_position(curve, g); }
-// The same after the cache moved to another span: t does not move.
-REAL rebase(CurveRecord curve, uint g, REAL x, inout bool outside) { return x; }
+// The cache moves on from span j, and sample g in its new span: t does not move (float32's
+// frame does).
+void split_step(CurveRecord curve) {}
+void follow_frame(CurveRecord curve, uint j) {}
+REAL rebase(CurveRecord curve, uint g, uint j, REAL x, inout bool outside) { return x; }
 
 // Searches sample g's span, loads it into the cache unless it is there, and gives its position.
 uint locate(CurveRecord curve, uint g, int n, int d, uint first_span, uint last_span, inout uint cached_span,
@@ -139,64 +143,88 @@ vec2 exact_position(CurveRecord curve, uint g, out bool outside, out bool moved)
   return x;
 }
 
-// The last sample placed exactly in the cached span's frame, from which the next ones follow by
-// the step (index all bits set: none).
+// The last sample placed exactly, from which the next ones follow by the step: its index (all
+// bits set: none) and its position in the cached span's frame as a pair (hi + lo), which
+// follows the cache from span to span (follow_frame) without being placed again.
 uint anchor_sample = 0xffffffffu;
 REAL anchor_position = REAL(0);
-vec2 anchor_point = vec2(0.0);  // the anchor's pair, t - t_0
+REAL anchor_low = REAL(0);
+// The grid's step as step_high + step_low, step_high with few enough bits that its product with
+// any index difference of an invocation's samples (less than LANES * RUN) is exact in a float.
+REAL step_high = REAL(0);
+REAL step_low = REAL(0);
 
-// Sample g, at u in the cached span's frame and at the pair x, becomes the anchor (grids only;
-// none where the rule moved it).
-void set_anchor(uint g, REAL u, vec2 x, bool moved) {
-  if (EXPLICIT != 0) return;
-  anchor_sample = moved ? 0xffffffffu : g;
-  anchor_position = u;
-  anchor_point = x;
+// Splits `curve`'s step for span_position (once per curve an invocation takes).
+void split_step(CurveRecord curve) {
+  const int bits = findMSB(LANES * RUN - 1) + 1;  // of the largest index difference
+  step_high = uintBitsToFloat(floatBitsToUint(curve.step.x) & (0xffffffffu << uint(bits)));
+  precise REAL rest = curve.step.x - step_high;
+  step_low = rest + curve.step.y;
 }
 
-// Sample g's position in the cached span's frame, t - l_j, placed exactly (and made the anchor
-// where its neighbours may follow it).
-REAL exact_span_position(CurveRecord curve, uint g, out bool outside) {
-  bool moved;
-  const vec2 x = exact_position(curve, g, outside, moved);
-  const REAL u = pair_difference(x, span_left);
-  set_anchor(g, u, x, moved);
+// Sample g, at the pair u in the cached span's frame, becomes the anchor (grids only; none where
+// the rule moved it).
+void set_anchor(uint g, vec2 u, bool moved) {
+  if (EXPLICIT != 0) return;
+  anchor_sample = moved ? 0xffffffffu : g;
+  anchor_position = u.x;
+  anchor_low = u.y;
+}
+
+// Sample g (at the pair t, t - t_0) in span j's frame, t - l_j, and made the anchor where its
+// neighbours may follow it: the hi parts' difference is exact where they are close (Sterbenz),
+// so the position keeps its digits however large t and the knot are.
+REAL place_in_span(CurveRecord curve, uint g, uint j, vec2 t, bool moved) {
+  const vec2 u = pair_sum(t, -knots[curve.knot_base + j].xy);
+  set_anchor(g, u, moved);
+  return u.x;
+}
+
+// The cache leaves span j for span j + 1: the anchor's position moves into the new frame, less
+// span j's width (as a pair: the host's float and its remainder), before next_span.
+void follow_frame(CurveRecord curve, uint j) {
+  const vec2 moved = pair_sum(vec2(anchor_position, anchor_low), -vec2(span_width, knots[curve.knot_base + j].w));
+  anchor_position = moved.x;
+  anchor_low = moved.y;
+}
+
+// Sample g's position in the cached span's frame from the anchor: k * step_high is exact, its sum
+// with the anchor's hi rounds once to the (small) result, and the rest adds the low parts.
+REAL anchored_position(uint g) {
+  const REAL k = REAL(int(g - anchor_sample));
+  precise REAL near = k * step_high + anchor_position;
+  precise REAL rest = k * step_low + anchor_low;
+  precise REAL u = near + rest;
   return u;
 }
 
-// Sample g's position in the cached span's frame, from the anchor by the step: one
-// multiply-add, all a sample costs. `unplaced` where that does not hold (the sample leaves the
-// cached spans, is the grid's last or explicit, or the anchor moved): the caller then places it
-// with rebase(), outside its loop over samples (lavapipe would run the exact placement for
-// every sample otherwise, taken or not).
+// Sample g's position in span j's frame from the anchor: a few float operations, all a sample
+// costs. `unplaced` where that does not hold (the sample leaves the cached spans, is the grid's
+// last or explicit, or the anchor moved): the caller then places it with rebase(), outside its
+// loop over samples (lavapipe would run the exact placement for every sample otherwise, taken
+// or not).
 REAL span_position(CurveRecord curve, uint g, uint j, uint last_span, out bool outside, out bool unplaced) {
   outside = false;
-  precise REAL u = REAL(int(g - anchor_sample)) * curve.step.x + anchor_position;
-  unplaced = EXPLICIT != 0 || anchor_sample == 0xffffffffu || is_last(curve, g - curve.sample_start) ||
+  const REAL u = anchored_position(g);
+  // A grid that extends places its last sample from the anchor too (no rule applies to it).
+  const bool last = EXTRAPOLATION != int(EXTEND) && is_last(curve, g - curve.sample_start);
+  unplaced = EXPLICIT != 0 || anchor_sample == 0xffffffffu || last ||
              !(u >= REAL(0) && (u < span_reach || (j == last_span && mode_of(curve) == EXTEND)));
   return u;
 }
 // The same where the caller knows it lies in the cached spans (vec4 blocks: a uniform grid
 // inside the domain, its windows' ends checked).
-REAL block_position(CurveRecord curve, uint g) {
-  precise REAL u = REAL(int(g - anchor_sample)) * curve.step.x + anchor_position;
-  return u;
-}
-// Makes sample g, at most 2^24 samples on from the anchor on a grid inside the domain, the
-// anchor, placed in the cached span's frame from the anchor's pair by its index difference
-// (vec4 blocks, after a step to the next span): the pair arithmetic of a third of rebase's.
-REAL advance_anchor(CurveRecord curve, uint g) {
-  anchor_point = pair_sum(anchor_point, pair_multiple_small(curve.step, g - anchor_sample));
-  anchor_sample = g;
-  anchor_position = pair_difference(anchor_point, span_left);
-  return anchor_position;
-}
-// Sample g placed exactly in the cached span's frame (after the cache moved to another span, or
-// where span_position left it unplaced). A uniform grid that extends (a specialization: no rule
-// moves its samples) steps from the anchor's pair instead, a third of the work.
-REAL rebase(CurveRecord curve, uint g, REAL x, inout bool outside) {
-  if (EXPLICIT == 0 && EXTRAPOLATION == int(EXTEND) && anchor_sample != 0xffffffffu) return advance_anchor(curve, g);
-  return exact_span_position(curve, g, outside);
+REAL block_position(CurveRecord curve, uint g) { return anchored_position(g); }
+
+// Sample g placed in span j's frame (after the cache moved to another span, or where
+// span_position left it unplaced): from the anchor where a grid extends (a specialization: no
+// rule moves its samples, and its anchor is always set), else exactly. lavapipe runs the exact
+// placement wherever it is compiled in, taken or not.
+REAL rebase(CurveRecord curve, uint g, uint j, REAL x, inout bool outside) {
+  if (EXPLICIT == 0 && EXTRAPOLATION == int(EXTEND)) return anchored_position(g);
+  bool moved;
+  const vec2 t = exact_position(curve, g, outside, moved);
+  return place_in_span(curve, g, j, t, moved);
 }
 
 // Searches sample g's span, loads it into the cache unless it is there, and gives its position.
@@ -210,8 +238,7 @@ uint locate(CurveRecord curve, uint g, int n, int d, uint first_span, uint last_
                            curve.knot_base, first_span, last_span);
   if (j != cached_span) load_span(curve, j, n, d);
   cached_span = j;
-  x = pair_difference(t, span_left);
-  set_anchor(g, x, t, moved);
+  x = place_in_span(curve, g, j, t, moved);
   return j;
 }
 

@@ -79,7 +79,6 @@ REAL lambda[LAMBDAS];
 REAL c[COEFFICIENTS];
 REAL inverse[INVERSES];
 #ifndef BSPLINE_FLOAT64
-vec2 span_left;  // l_j - t_0
 REAL span_width;  // l_{j+1} - l_j
 REAL span_reach;  // where the cached spans end in the frame: span_width (with _next: l_{j+2} - l_j)
 REAL widths[WIDTHS];
@@ -91,7 +90,6 @@ REAL lambda_next[LAMBDAS];
 REAL c_next[COEFFICIENTS];
 REAL inverse_next[INVERSES];
 #ifndef BSPLINE_FLOAT64
-vec2 span_left_next;
 REAL span_width_next;
 REAL widths_next[WIDTHS];
 #endif
@@ -134,12 +132,11 @@ void frame_knots(int n) {
     if (k >= 0) lambda[k] = lambda[k + 1] - widths[k];
   }
 }
-// Span j's pair and width.
-void load_span_frame(CurveRecord curve, uint j) {
-  const KNOT here = knots[curve.knot_base + j];
-  span_left = here.xy;
-  span_width = here.z;
-  span_reach = here.z;
+// Span j's width: the cached widths hold it, except at degree 0 (the derivative of order n, or
+// a zero spline above it), which caches none and reads the knot's.
+void set_span_width(CurveRecord curve, uint j, int n) {
+  span_width = n >= 1 ? widths[max(n - 1, 0)] : knots[curve.knot_base + j].z;
+  span_reach = span_width;
 }
 #endif
 
@@ -150,10 +147,10 @@ void load_span(CurveRecord curve, uint j, int n, int d) {
     if (k < 2 * n) lambda[k] = span_knot(curve, j, n, k);
   }
 #else
-  load_span_frame(curve, j);
   for (int k = 0; k < WIDTHS; ++k) {
     if (k < 2 * n - 1) widths[k] = knots[curve.knot_base + j - uint(n) + 1u + uint(k)].z;
   }
+  set_span_width(curve, j, n);
   frame_knots(n);
   if (TANGENTS != 0) {
     const uint t_base = span_coefficients(curve.tangent_coefficient_base, j, n, d);
@@ -187,7 +184,6 @@ void next_span(CurveRecord curve, uint j, int n, int d) {
     }
   }
 #else
-  load_span_frame(curve, j);
   for (int k = 0; k < WIDTHS; ++k) {
     if (k < 2 * n - 2) {
       widths[k] = widths[k + 1];
@@ -195,6 +191,7 @@ void next_span(CurveRecord curve, uint j, int n, int d) {
       widths[k] = knots[curve.knot_base + j - uint(n) + 1u + uint(k)].z;
     }
   }
+  set_span_width(curve, j, n);
   frame_knots(n);
   if (TANGENTS != 0) {
     const uint t_base = span_coefficients(curve.tangent_coefficient_base, j, n, d);

@@ -20,7 +20,6 @@ void copy_cache_to_next() {
   for (int k = 0; k < INVERSES; ++k) inverse_next[k] = inverse[k];
 #ifndef BSPLINE_FLOAT64
   for (int k = 0; k < WIDTHS; ++k) widths_next[k] = widths[k];
-  span_left_next = span_left;
   span_width_next = span_width;
 #endif
 }
@@ -30,7 +29,6 @@ void copy_next_to_cache() {
   for (int k = 0; k < INVERSES; ++k) inverse[k] = inverse_next[k];
 #ifndef BSPLINE_FLOAT64
   for (int k = 0; k < WIDTHS; ++k) widths[k] = widths_next[k];
-  span_left = span_left_next;
   span_width = span_width_next;
 #endif
 }
@@ -76,9 +74,6 @@ void step_next_cache(CurveRecord curve, uint j_next, int n) {
     widths_next[k] = widths[k];
     widths[k] = kept;
   }
-  const vec2 left = span_left_next;
-  span_left_next = span_left;
-  span_left = left;
   const REAL width = span_width_next;
   span_width_next = span_width;
   span_width = width;
@@ -116,6 +111,7 @@ uint evaluate_blocks(uint first_sample, uint w) {
   const uint team = team_of(first_sample);
   const uint window = uint(BLOCK * LANES);
   const CurveRecord curve = load_curve(0u);
+  split_step(curve);
   const int n = DEGREE;
   const uint first_span = uint(n);
   const uint last_span = first_span + curve.intervals - 1u;
@@ -144,10 +140,11 @@ uint evaluate_blocks(uint first_sample, uint w) {
     // search again (in a call of its own, after window w one sample at a time).
     REAL x_start = span_position(curve, team + w * window, j, last_span, outside, unplaced);
     if (unplaced || !(j + 1u < last_span && x_start >= next_begin(n))) return w;
+    follow_frame(curve, j);
     ++j;  // the span cache takes _next's span, and _next the one after
     copy_next_to_cache();
     step_next_cache(curve, j + 1u, n);
-    x_start = advance_anchor(curve, team + w * window);
+    x_start = block_position(curve, team + w * window);
     x_last = span_position(curve, team + w * window + window - 1u, j, last_span, outside, unplaced);
     if (unplaced || !(x_start <= x_last && x_last < next_end(n))) return w;
   }

@@ -21,7 +21,8 @@ double largest_magnitude(std::span<const double> values) {
   return largest;
 }
 
-// float32's knots of one spline: (hi, lo, width, 0) per knot, appended to `out`.
+// float32's knots of one spline: (hi, lo) of lambda_i - t_0 and the pair of the width
+// lambda_{i+1} - lambda_i per knot, appended to `out`.
 void append_float_knots(const Spline& spline, std::vector<float>& out, DeviceCurve& curve) {
   const std::span<const double> knots = spline.knots();
   const double origin = curve.domain.begin;
@@ -32,7 +33,8 @@ void append_float_knots(const Spline& spline, std::vector<float>& out, DeviceCur
     const double width = i + 1 < knots.size() ? knots[i + 1] - knots[i] : 0.0;
     if (i + 1 < knots.size()) curve.narrowest = std::min(curve.narrowest, width);
     curve.farthest_knot = std::max(curve.farthest_knot, std::abs(knots[i] - origin));
-    out.insert(out.end(), {at.hi, at.lo, static_cast<float>(width), 0.0f});
+    const FloatPair span = pair_of(width);
+    out.insert(out.end(), {at.hi, at.lo, span.hi, span.lo});
   }
   curve.end_width = std::min(knots[n + 1] - knots[n], knots[knots.size() - n - 1] - knots[knots.size() - n - 2]);
 }
