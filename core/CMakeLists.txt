@@ -7,6 +7,8 @@ add_library(bspline_core
   src/collocation.cpp
   src/cyclic.cpp
   src/derivative.cpp
+  src/integral.cpp
+  src/roots.cpp
   src/error.cpp
   src/interpolate.cpp
   src/knots.cpp

@@ -53,31 +53,31 @@ TEST(Boundary, BadSyntaxNamesTheItem) {
 }
 
 TEST(Boundary, NaturalResolvesByDegree) {
-  EXPECT_TRUE(resolve_conditions(Boundary::natural(), 1, 1).empty());
-  const auto cubic = resolve_conditions(Boundary::natural(), 3, 2);
+  EXPECT_TRUE(resolve_conditions(Boundary::natural(), 1, 1, 10).empty());
+  const auto cubic = resolve_conditions(Boundary::natural(), 3, 2, 10);
   ASSERT_EQ(cubic.size(), 2u);
   EXPECT_EQ(cubic[0], (EndCondition{End::left, 2, {0, 0}}));
   EXPECT_EQ(cubic[1], (EndCondition{End::right, 2, {0, 0}}));
-  const auto quintic = resolve_conditions(Boundary::natural(), 5, 1);
+  const auto quintic = resolve_conditions(Boundary::natural(), 5, 1, 10);
   ASSERT_EQ(quintic.size(), 4u);
   EXPECT_EQ(quintic[0].order, 3);
   EXPECT_EQ(quintic[1].order, 4);
   EXPECT_EQ(quintic[2].end, End::right);
-  EXPECT_NE(parameter_error([] { resolve_conditions(Boundary::natural(), 4, 1); }).find("odd degree"),
+  EXPECT_NE(parameter_error([] { resolve_conditions(Boundary::natural(), 4, 1, 10); }).find("odd degree"),
             std::string::npos);
 }
 
 TEST(Boundary, ExplicitConditionsAreChecked) {
-  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0"), 3, 1); }).find("exactly 2"),
+  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0"), 3, 1, 10); }).find("exactly 2"),
             std::string::npos);
-  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0 L1=2"), 3, 1); }).find("given twice"),
+  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0 L1=2"), 3, 1, 10); }).find("given twice"),
             std::string::npos);
-  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0 R4=2"), 3, 1); }).find("1..3"),
+  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0 R4=2"), 3, 1, 10); }).find("1..3"),
             std::string::npos);
-  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0,1 R1=2"), 3, 3); }).find("2 components"),
+  EXPECT_NE(parameter_error([] { resolve_conditions(parse_boundary("L1=0,1 R1=2"), 3, 3, 10); }).find("2 components"),
             std::string::npos);
   // One value serves every component; the result is sorted left first, by order.
-  const auto resolved = resolve_conditions(parse_boundary("R1=2 L2=1 L1=0,1,2"), 4, 3);
+  const auto resolved = resolve_conditions(parse_boundary("R1=2 L2=1 L1=0,1,2"), 4, 3, 10);
   ASSERT_EQ(resolved.size(), 3u);
   EXPECT_EQ(resolved[0], (EndCondition{End::left, 1, {0, 1, 2}}));
   EXPECT_EQ(resolved[1], (EndCondition{End::left, 2, {1, 1, 1}}));

@@ -147,7 +147,7 @@ TEST(Interpolate, EndConditionsHold) {
     }
     if (degree % 2 == 1) {
       const Spline natural = interpolate(points_of(t, p, d), degree, Boundary::natural());
-      for (const EndCondition& c : resolve_conditions(Boundary::natural(), degree, d)) {
+      for (const EndCondition& c : resolve_conditions(Boundary::natural(), degree, d, 10)) {
         const std::vector<double> f = natural.evaluate(c.end == End::left ? t.front() : t.back(), c.order);
         for (double v : f) EXPECT_NEAR(v, 0.0, 1e-8) << degree << " order " << c.order;
       }

@@ -32,7 +32,7 @@ double parse_value(std::string_view text, std::string_view item) {
 EndCondition parse_item(std::string_view item) {
   const std::string quoted = "boundary condition '" + std::string(item) + "'";
   if (item[0] != 'L' && item[0] != 'R' && item[0] != 'l' && item[0] != 'r') {
-    throw bad_spec(quoted + ": expected L<order>=<value> or R<order>=<value> (or natural, periodic)");
+    throw bad_spec(quoted + ": expected L<order>=<value> or R<order>=<value> (or natural, not-a-knot, clamped, periodic)");
   }
   EndCondition condition;
   condition.end = (item[0] == 'L' || item[0] == 'l') ? End::left : End::right;
@@ -70,12 +70,13 @@ Boundary parse_boundary(std::string_view spec) {
   }
   if (items.empty())
     throw bad_spec("boundary conditions: empty specification (use natural, periodic or L<order>=<value> items)");
-  if (items.size() == 1 && (items[0] == "natural" || items[0] == "periodic")) {
-    return items[0] == "natural" ? Boundary::natural() : Boundary::periodic();
+  for (const Boundary named : {Boundary::natural(), Boundary::not_a_knot(), Boundary::clamped(), Boundary::periodic(),
+                               Boundary::open()}) {
+    if (items.size() == 1 && items[0] == to_string(named)) return named;
   }
   std::vector<EndCondition> conditions;
   for (std::string_view item : items) {
-    if (item == "natural" || item == "periodic") {
+    if (item == "natural" || item == "not-a-knot" || item == "clamped" || item == "periodic" || item == "open") {
       throw bad_spec("boundary conditions: '" + std::string(item) + "' cannot be combined with other items");
     }
     conditions.push_back(parse_item(item));
@@ -89,6 +90,12 @@ std::string to_string(const Boundary& boundary) {
       return "natural";
     case Boundary::Kind::periodic:
       return "periodic";
+    case Boundary::Kind::not_a_knot:
+      return "not-a-knot";
+    case Boundary::Kind::clamped:
+      return "clamped";
+    case Boundary::Kind::open:
+      return "open";
     case Boundary::Kind::conditions:
       break;
   }
@@ -104,28 +111,63 @@ std::string to_string(const Boundary& boundary) {
   return text;
 }
 
-std::vector<EndCondition> resolve_conditions(const Boundary& boundary, int degree, std::size_t dimension) {
+namespace {
+
+// Orders first .. last vanish at both ends.
+std::vector<EndCondition> vanishing_orders(int first, int last, std::size_t dimension) {
+  std::vector<EndCondition> rows;
+  for (End end : {End::left, End::right}) {
+    for (int order = first; order <= last; ++order) rows.push_back({end, order, std::vector<double>(dimension, 0.0)});
+  }
+  return rows;
+}
+
+// not-a-knot's rows for n = 2k - 1 over m intervals (see resolve_conditions).
+std::vector<EndCondition> not_a_knot_rows(int degree, std::size_t dimension, std::size_t intervals) {
+  const auto n = static_cast<std::size_t>(degree);
+  if (degree == 3 && intervals == 2) return vanishing_orders(3, 3, dimension);
+  if (intervals < n) {
+    throw Error(ErrorKind::data, "not-a-knot end conditions of degree " + std::to_string(degree) + " need at least " +
+                                     std::to_string(degree == 3 ? 3 : n + 1) + " points, got " +
+                                     std::to_string(intervals + 1));
+  }
+  const int k = (degree + 1) / 2;
+  std::vector<EndCondition> rows;
+  for (int across = 1; across < k; ++across) rows.push_back({End::left, degree, std::vector<double>(dimension, 0.0), across});
+  for (int across = k - 1; across >= 1; --across) {
+    rows.push_back({End::right, degree, std::vector<double>(dimension, 0.0), across});
+  }
+  return rows;
+}
+
+}  // namespace
+
+std::vector<EndCondition> resolve_conditions(const Boundary& boundary, int degree, std::size_t dimension,
+                                             std::size_t intervals) {
   const std::string degree_text = "degree " + std::to_string(degree);
+  const bool rule = boundary.kind == Boundary::Kind::natural || boundary.kind == Boundary::Kind::not_a_knot ||
+                    boundary.kind == Boundary::Kind::clamped;
+  if (rule && degree % 2 == 0) {
+    throw Error(ErrorKind::parameter, to_string(boundary) +
+                                          " end conditions need an odd degree n = 2k - 1; " + degree_text +
+                                          " needs " + std::to_string(degree - 1) +
+                                          " explicit conditions (e.g. --bc \"L1=0\") or periodic");
+  }
+  const int k = (degree + 1) / 2;
   std::vector<EndCondition> resolved;
   switch (boundary.kind) {
     case Boundary::Kind::periodic:
       return resolved;
-    case Boundary::Kind::natural: {
-      if (degree % 2 == 0) {
-        throw Error(ErrorKind::parameter,
-                    "natural end conditions need an odd degree (n = 2k - 1 sets derivatives k..n-1 "
-                    "to zero at both ends); " +
-                        degree_text + " needs " + std::to_string(degree - 1) +
-                        " explicit conditions (e.g. --bc \"L1=0\") or periodic");
-      }
-      const int k = (degree + 1) / 2;
-      for (End end : {End::left, End::right}) {
-        for (int order = k; order <= degree - 1; ++order) {
-          resolved.push_back({end, order, std::vector<double>(dimension, 0.0)});
-        }
-      }
-      return resolved;
-    }
+    case Boundary::Kind::natural:
+      return vanishing_orders(k, degree - 1, dimension);
+    case Boundary::Kind::clamped:
+      return vanishing_orders(1, k - 1, dimension);
+    case Boundary::Kind::not_a_knot:
+      return not_a_knot_rows(degree, dimension, intervals);
+    case Boundary::Kind::open:
+      throw Error(ErrorKind::parameter,
+                  "'open' names no end conditions (it marks splines made by derivative or antiderivative); a fit "
+                  "needs natural, not-a-knot, clamped, periodic or L<order>=<value> items");
     case Boundary::Kind::conditions:
       break;
   }

@@ -5,7 +5,7 @@ namespace bspline::collocation {
 Problem make_problem(const Points& points, int degree, const Boundary& boundary) {
   const Validated checked = validate_interpolation(points, degree, boundary);
   Problem problem{points, checked, degree, boundary.kind == Boundary::Kind::periodic, {}, {}};
-  for (EndCondition& c : resolve_conditions(boundary, degree, points.dimension)) {
+  for (EndCondition& c : resolve_conditions(boundary, degree, points.dimension, points.t.size() - 1)) {
     (c.end == End::left ? problem.left : problem.right).push_back(std::move(c));
   }
   return problem;
@@ -120,16 +120,16 @@ double residual(const Problem& problem, std::span<const double> knots, std::span
   const double largest_p =  // the scale of the point rows, if visited
       include_points ? problem.checked.point_scale : std::numeric_limits<double>::min();
   double worst = 0.0;
-  std::array<double, max_degree + 1> N;
+  std::array<double, max_degree + 2> N;
   for_each_row(
       problem,
       [&](std::size_t row, const Row& r) {
-        basis_functions(knots, n, r.span, r.t, r.order, N);
-        const double* cj = c.data() + (r.span - static_cast<std::size_t>(n)) * d;
+        std::size_t count = 0;
+        const double* cj = c.data() + row_entries(knots, n, r, N, count) * d;
         for (std::size_t k = 0; k < d; ++k) {
           double value = 0.0;
           double magnitude = std::abs(r.target[k]);
-          for (std::size_t q = 0; q <= static_cast<std::size_t>(n); ++q) {
+          for (std::size_t q = 0; q < count; ++q) {
             value += N[q] * cj[q * d + k];
             magnitude += std::abs(N[q] * cj[q * d + k]);
           }

@@ -45,13 +45,47 @@ inline int periodic_shift(int degree) { return (degree - 1) / 2; }
 void require_resolvable_knots(const Problem& problem, std::span<const double> knots);
 
 // One row of A c = d: the derivative `order` of the basis at t on knot span `span` (coefficients
-// span-n .. span) equals `target` (one value per dimension).
+// span-n .. span) equals `target` (one value per dimension); a jump row (not-a-knot) takes that
+// minus the same on the span before, t being the knot between them (coefficients span-n-1 ..
+// span).
 struct Row {
   std::size_t span;
   double t;
   int order;
   const double* target;
+  bool jump = false;
 };
+
+// The row of an end condition (see EndCondition::across for the jump rows).
+inline Row condition_row(const Problem& problem, const EndCondition& c) {
+  const std::size_t m = problem.intervals();
+  const auto n = static_cast<std::size_t>(problem.degree);
+  if (c.across > 0) {
+    const std::size_t knot = c.end == End::left ? static_cast<std::size_t>(c.across) : m - c.across;
+    return Row{knot + n, problem.points.t[knot], c.order, c.value.data(), true};
+  }
+  return c.end == End::left ? Row{n, problem.points.t[0], c.order, c.value.data()}
+                            : Row{m + n - 1, problem.points.t[m], c.order, c.value.data()};
+}
+
+// Row `row`'s entries: values[q] multiplies coefficient first + q for q < count (n + 1, or
+// n + 2 for a jump row); returns first.
+inline std::size_t row_entries(std::span<const double> knots, int degree, const Row& row,
+                               std::array<double, max_degree + 2>& values, std::size_t& count) {
+  const auto n = static_cast<std::size_t>(degree);
+  std::array<double, max_degree + 1> N;
+  basis_functions(knots, degree, row.span, row.t, row.order, N);
+  if (!row.jump) {
+    std::copy_n(N.begin(), n + 1, values.begin());
+    count = n + 1;
+    return row.span - n;
+  }
+  std::array<double, max_degree + 1> before;
+  basis_functions(knots, degree, row.span - 1, row.t, row.order, before);
+  for (std::size_t q = 0; q <= n + 1; ++q) values[q] = (q >= 1 ? N[q - 1] : 0.0) - (q <= n ? before[q] : 0.0);
+  count = n + 2;
+  return row.span - n - 1;
+}
 
 // Row r in system order: open systems the left conditions, the m + 1 points, the right
 // conditions (seed step 4); periodic systems the points t_0 .. t_{m-1} (t_m repeats t_0).
@@ -60,14 +94,13 @@ inline Row row_at(const Problem& problem, std::size_t r) {
   const auto n = static_cast<std::size_t>(problem.degree);
   const std::size_t a = problem.left.size();
   const std::size_t point_rows = problem.periodic ? m : m + 1;
-  if (r < a) return Row{n, problem.points.t[0], problem.left[r].order, problem.left[r].value.data()};
+  if (r < a) return condition_row(problem, problem.left[r]);
   if (r < a + point_rows) {
     const std::size_t i = r - a;
     return Row{i < m ? i + n : m + n - 1, problem.points.t[i], 0,
                problem.points.values.data() + i * problem.points.dimension};
   }
-  const EndCondition& c = problem.right[r - a - point_rows];
-  return Row{m + n - 1, problem.points.t[m], c.order, c.value.data()};
+  return condition_row(problem, problem.right[r - a - point_rows]);
 }
 
 // Visits the rows in system order (the point rows only if include_points).
@@ -83,17 +116,23 @@ void for_each_row(const Problem& problem, Visit&& visit, bool include_points = t
 }
 
 // Where the nonzeros of an open system's rows may lie: a left row of order k < n holds columns
-// 0 .. n-1 (order n: 0 .. n); point row a + i columns i .. i+n-1 (N_{i+n} vanishes at its own
-// first knot t_i, and N_{m-1} at t_m); a right row m .. m+n-1 (order n: m-1 .. m+n-1). First
-// columns are lowered to those of any later row, so that they never decrease.
+// 0 .. n-1 (order n: 0 .. n; a jump across t_k: k-1 .. k+n); point row a + i columns i ..
+// i+n-1 (N_{i+n} vanishes at its own first knot t_i, and N_{m-1} at t_m); a right row m ..
+// m+n-1 (order n: m-1 .. m+n-1; a jump across t_{m-k}: m-k-1 .. m-k+n). First columns are
+// lowered to those of any later row, so that they never decrease.
 class OpenRowColumns {
  public:
   explicit OpenRowColumns(const Problem& problem)
       : a_(problem.left.size()), m_(problem.intervals()), n_(static_cast<std::size_t>(problem.degree)) {
-    for (std::size_t r = 0; r < a_; ++r) left_[r] = {0, problem.left[r].order < problem.degree ? n_ - 1 : n_};
+    for (std::size_t r = 0; r < a_; ++r) {
+      const EndCondition& c = problem.left[r];
+      left_[r] = {0, c.across > 0 ? c.across + n_ : (c.order < problem.degree ? n_ - 1 : n_)};
+    }
     bottom_first_ = m_;
     for (std::size_t k = problem.right.size(); k-- > 0;) {
-      bottom_first_ = std::min(bottom_first_, problem.right[k].order < problem.degree ? m_ : m_ - 1);
+      const EndCondition& c = problem.right[k];
+      const std::size_t first = c.across > 0 ? m_ - c.across - 1 : (c.order < problem.degree ? m_ : m_ - 1);
+      bottom_first_ = std::min(bottom_first_, first);
       right_[k] = {bottom_first_, m_ + n_ - 1};
     }
   }
@@ -158,7 +197,7 @@ template <int Degree>
 class OpenRows {
  public:
   OpenRows(const Problem& problem, std::span<const double> knots)
-      : problem_(problem), knots_(knots), columns_(problem), basis_(problem, knots) {}
+      : problem_(problem), knots_(knots), columns_(problem) {}
 
   std::size_t size() const { return problem_.size(); }
   ColumnRange columns(std::size_t r) const { return columns_(r); }
@@ -190,11 +229,12 @@ class OpenRows {
 
   // The condition rows and the last point row, off the hot path.
   [[gnu::noinline]] void fill_end_row(std::size_t r, std::span<double> entries, std::span<double> rhs) {
-    std::array<double, max_degree + 1> N;
-    const Row row = basis_.compute(r, N);
+    std::array<double, max_degree + 2> N;
+    const Row row = row_at(problem_, r);
+    std::size_t count = 0;
+    const std::size_t first_coefficient = row_entries(knots_, static_cast<int>(degree()), row, N, count);
     const ColumnRange range = columns(r);
-    const std::size_t first_coefficient = row.span - degree();
-    for (std::size_t k = 0; k <= degree(); ++k) {
+    for (std::size_t k = 0; k < count; ++k) {
       const double value = N[k];
       if (value == 0.0) continue;  // the structural zeros are exact and lie outside the columns
       const std::size_t column = first_coefficient + k;
@@ -207,8 +247,7 @@ class OpenRows {
   const Problem& problem_;
   std::span<const double> knots_;
   OpenRowColumns columns_;
-  RowBasis<Degree> basis_;               // the condition rows and the last point row
-  ReciprocalTable<Degree> reciprocals_;  // the other point rows
+  ReciprocalTable<Degree> reciprocals_;  // the point rows but the last
 };
 
 // The whole system, assembled (periodic systems are solved from it; open ones only for tests).

@@ -205,9 +205,9 @@ Spline::Spline(detail::Checked, int degree, std::size_t dimension, detail::Vecto
 }
 
 void Spline::validate() const {
-  if (degree_ < 1 || degree_ > max_degree) {
+  if (degree_ < 0 || degree_ > max_degree) {
     throw Error(ErrorKind::parameter,
-                "degree " + std::to_string(degree_) + " is out of range 1.." + std::to_string(max_degree));
+                "degree " + std::to_string(degree_) + " is out of range 0.." + std::to_string(max_degree));
   }
   if (dimension_ == 0) throw Error(ErrorKind::parameter, "the dimension must be at least 1");
   const auto n = static_cast<std::size_t>(degree_);

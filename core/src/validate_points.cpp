@@ -1,5 +1,6 @@
 #include "validate_points.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -75,13 +76,17 @@ Validated validate_interpolation(const Points& points, int degree, const Boundar
     }
   }
   if (boundary.kind == Boundary::Kind::periodic) {
+    // p_m may differ from p_0 by rounding (sin over linspace(0, 2 pi, m + 1) ends at -2.4e-16):
+    // 4 units of 2^-52 of the component's max |p|. The fit never reads p_m (t_m repeats t_0).
     const std::size_t m = count - 1;
     for (std::size_t k = 0; k < d; ++k) {
       const double first = points.values[k];
       const double last = points.values[m * d + k];
-      if (first != last) {
+      double largest = 0.0;
+      for (std::size_t i = 0; first != last && i <= m; ++i) largest = std::max(largest, std::abs(points.values[i * d + k]));
+      if (!(std::abs(last - first) <= 4 * 0x1p-52 * largest)) {
         throw Error(ErrorKind::data,
-                    "periodic interpolation needs p[" + std::to_string(m) + "] = p[0], but p[" + std::to_string(m) +
+                    "periodic interpolation needs p[" + std::to_string(m) + "] = p[0] (to 4 * 2^-52 of max |p|), but p[" + std::to_string(m) +
                         "]" + (d > 1 ? "[" + std::to_string(k) + "]" : std::string()) + " = " + format_number(last) +
                         " and p[0]" + (d > 1 ? "[" + std::to_string(k) + "]" : std::string()) + " = " +
                         format_number(first),

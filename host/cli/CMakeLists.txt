@@ -18,6 +18,7 @@ target_compile_definitions(bspline_cli_volk PRIVATE VK_NO_PROTOTYPES)
 
 # The CLI's logic as a library, so tests can call the readers and writers directly.
 add_library(bspline_cli_lib STATIC
+  calculus.cpp
   commands.cpp
   demo.cpp
   devices.cpp

@@ -54,17 +54,6 @@ std::size_t parse_count(const std::string& text) {
   return static_cast<std::size_t>(value);
 }
 
-// --range A:B
-std::pair<double, double> parse_range(const std::string& text) {
-  const std::size_t colon = text.find(':');
-  double a = 0.0;
-  double b = 0.0;
-  if (colon == std::string::npos || !parse_double(std::string_view(text).substr(0, colon), a) ||
-      !parse_double(std::string_view(text).substr(colon + 1), b) || !std::isfinite(a) || !std::isfinite(b)) {
-    throw usage("--range " + text + ": expected A:B with finite numbers A and B");
-  }
-  return {a, b};
-}
 
 // Refuses a job whose output cannot fit on its file system, before anything is written.
 void check_space(const std::string& output, SampleFormat format, std::size_t count, std::size_t dimension) {
@@ -136,6 +125,17 @@ class DeviceOpening {
 
 }  // namespace
 
+std::pair<double, double> parse_range(const std::string& text) {
+  const std::size_t colon = text.find(':');
+  double a = 0.0;
+  double b = 0.0;
+  if (colon == std::string::npos || !parse_double(std::string_view(text).substr(0, colon), a) ||
+      !parse_double(std::string_view(text).substr(colon + 1), b) || !std::isfinite(a) || !std::isfinite(b)) {
+    throw usage("--range " + text + ": expected A:B with finite numbers A and B");
+  }
+  return {a, b};
+}
+
 Spline load_spline(const SplineSource& source) {
   if (!source.spline_file.empty()) {
     if (!source.input.empty()) throw usage("give either INPUT or --spline FILE, not both");
@@ -204,19 +204,25 @@ void run_sample(const SampleOptions& options) {
   }
   if (options.range && !options.count) throw usage("--range applies to --count, not to --at");
   if (options.derivative < 0) throw usage("--derivative " + std::to_string(options.derivative) + ": must be >= 0");
+  if (options.antiderivative && *options.antiderivative < 1) {
+    throw usage("--antiderivative " + std::to_string(*options.antiderivative) + ": must be >= 1");
+  }
+  if (options.antiderivative && options.derivative != 0) {
+    throw usage("--antiderivative and --derivative exclude each other");
+  }
   const SampleFormat format = sample_format_for(options.output);
   std::optional<Extrapolation> mode;
   if (options.extrapolate) mode = parse_extrapolation(*options.extrapolate);
   const std::size_t count = options.count ? parse_count(*options.count) : 0;
-  const std::optional<std::pair<double, double>> range =
-      options.range ? std::optional(parse_range(*options.range)) : std::nullopt;
+  std::optional<std::pair<double, double>> range;
+  if (options.range) range.emplace(parse_range(*options.range));
 
   DeviceOpening opening(options.device);
-  const Spline spline = load_spline(options.source);
+  const Spline fitted = load_spline(options.source);
+  const Spline spline = options.antiderivative ? fitted.antiderivative(*options.antiderivative) : fitted;
   std::vector<double> positions;  // --at
   std::size_t total = count;
-  double a = range ? range->first : spline.domain_begin();
-  double b = range ? range->second : spline.domain_end();
+  auto [a, b] = range.value_or(std::pair(spline.domain_begin(), spline.domain_end()));
   if (options.at) {
     positions = read_sample_positions(*options.at);
     total = positions.size();

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "bspline/spline.hpp"
 #include "io.hpp"
@@ -24,11 +25,31 @@ struct SampleOptions {
   std::optional<std::string> range;  // --range A:B
   std::optional<std::string> at;     // --at FILE
   int derivative = 0;
+  std::optional<int> antiderivative;  // --antiderivative K: sample the K-th antiderivative
   std::optional<std::string> extrapolate;
   std::string device = "auto";           // auto | cpu | gpu | gpu:N
   std::optional<std::string> precision;  // f32 | f64 (default: f64 where the device has it)
   std::string output;                    // "" or "-" = stdout (CSV)
 };
+
+// bspline integral: the d integrals over --range (default: the domain).
+struct IntegralOptions {
+  SplineSource source;
+  std::optional<std::string> range;  // --range A:B
+  std::optional<std::string> extrapolate;
+};
+
+// bspline roots: where component --component (1-based) equals --value, one per line.
+struct RootsOptions {
+  SplineSource source;
+  double value = 0.0;
+  int component = 1;
+  std::optional<std::string> range;  // --range A:B, inside the domain
+  std::string output;                // "" or "-" = stdout
+};
+
+// --range A:B: two finite numbers. Throws Error(parameter).
+std::pair<double, double> parse_range(const std::string& text);
 
 // Reads the points (or the spline file) and returns the spline. Throws Error.
 Spline load_spline(const SplineSource& source);
@@ -43,6 +64,11 @@ void run_fit(const SplineSource& source, const std::string& output);
 
 // bspline sample: evaluates the spline and streams the samples to the output.
 void run_sample(const SampleOptions& options);
+
+// bspline integral and bspline roots (host/cli/calculus.cpp): one line of d integrals, or one
+// root (or interval A:B) per line, 17 significant digits.
+void run_integral(const IntegralOptions& options);
+void run_roots(const RootsOptions& options);
 
 // bspline demo: the seed's worked example, step by step, on stdout.
 void run_demo();

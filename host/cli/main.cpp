@@ -1,4 +1,4 @@
-// The `bspline` executable: subcommands fit, sample, plot, demo, devices. This is the one place where errors
+// The `bspline` executable: subcommands fit, sample, plot, integral, roots, demo, devices. This is the one place where errors
 // become a one-line message on stderr and an exit code: 1 for bad input (files, data,
 // numerics), 2 for bad usage (options).
 #include <CLI/CLI.hpp>
@@ -28,8 +28,15 @@ int fail(const std::string& message, int code) {
 void add_source_options(CLI::App& command, bspline::cli::SplineSource& source) {
   command.add_option("--degree", source.degree, "degree n of the spline, 1..15 (default 3)");
   command.add_option("--bc", source.boundary,
-                     "end conditions: natural (default for odd degrees) | periodic | "
+                     "end conditions: natural (default for odd degrees) | not-a-knot | clamped | periodic | "
                      "items L<order>=<v> / R<order>=<v>, e.g. \"L1=0.5 R1=-2\"");
+}
+
+// INPUT or --spline FILE, with the fit's options: the sources of sample, integral and roots.
+void add_points_or_spline(CLI::App& command, bspline::cli::SplineSource& source) {
+  command.add_option("INPUT", source.input, "points file, as for fit");
+  command.add_option("--spline", source.spline_file, "a spline JSON file from bspline fit");
+  add_source_options(command, source);
 }
 
 }  // namespace
@@ -51,13 +58,13 @@ int main(int argc, char** argv) {
 
   SampleOptions sample_options;
   CLI::App* sample = app.add_subcommand("sample", "evaluate the spline (or a derivative) at many t");
-  sample->add_option("INPUT", sample_options.source.input, "points file, as for fit");
-  sample->add_option("--spline", sample_options.source.spline_file, "a spline JSON file from bspline fit");
-  add_source_options(*sample, sample_options.source);
+  add_points_or_spline(*sample, sample_options.source);
   sample->add_option("--count", sample_options.count, "K samples A + i(B-A)/(K-1), both ends included");
   sample->add_option("--range", sample_options.range, "A:B for --count (default: the domain)");
   sample->add_option("--at", sample_options.at, "a file of sample positions, one t per line");
   sample->add_option("--derivative", sample_options.derivative, "derivative order D (default 0)");
+  sample->add_option("--antiderivative", sample_options.antiderivative,
+                     "sample the K-th antiderivative (zero at t_0) instead, K >= 1; not with --derivative");
   sample->add_option("--extrapolate", sample_options.extrapolate,
                      "outside the domain: extend (default) | clamp | nan | error | periodic "
                      "(default for periodic splines)");
@@ -77,6 +84,21 @@ int main(int argc, char** argv) {
                    "out.png (drawn on a Vulkan device) | out.svg (written from the CPU samples)")
       ->required();
 
+  IntegralOptions integral_options;
+  CLI::App* integral = app.add_subcommand("integral", "the integral of each component over a range");
+  add_points_or_spline(*integral, integral_options.source);
+  integral->add_option("--range", integral_options.range, "A:B (default: the domain; B < A gives the negative)");
+  integral->add_option("--extrapolate", integral_options.extrapolate,
+                       "outside the domain: extend | clamp | nan | error | periodic (default: as sample)");
+
+  RootsOptions roots_options;
+  CLI::App* roots = app.add_subcommand("roots", "where a component equals a value, one root per line");
+  add_points_or_spline(*roots, roots_options.source);
+  roots->add_option("--value", roots_options.value, "Y: the value to find (default 0)");
+  roots->add_option("--component", roots_options.component, "J: the component, 1-based (default 1)");
+  roots->add_option("--range", roots_options.range, "A:B inside the domain (default: the domain)");
+  roots->add_option("-o,--output", roots_options.output, "output text file (default: stdout)");
+
   CLI::App* demo = app.add_subcommand("demo", "the seed's worked example, step by step");
   CLI::App* devices = app.add_subcommand("devices", "list the Vulkan devices and their limits");
 
@@ -94,6 +116,8 @@ int main(int argc, char** argv) {
     if (fit->parsed()) run_fit(fit_source, fit_output);
     if (sample->parsed()) run_sample(sample_options);
     if (plot->parsed()) run_plot(plot_options);
+    if (integral->parsed()) run_integral(integral_options);
+    if (roots->parsed()) run_roots(roots_options);
     if (demo->parsed()) run_demo();
     if (devices->parsed()) run_devices();
     return 0;

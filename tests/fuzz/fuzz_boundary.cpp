@@ -12,7 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const bspline::Boundary boundary = bspline::parse_boundary(as_text(data + 1, size - 1));
     FUZZ_REQUIRE(bspline::parse_boundary(bspline::to_string(boundary)) == boundary);
     refuse_with_message([&] {
-      const auto conditions = bspline::resolve_conditions(boundary, degree, dimension);
+      const auto conditions = bspline::resolve_conditions(boundary, degree, dimension, 2 + (data[0] % 7));
       for (const auto& condition : conditions) {
         FUZZ_REQUIRE(condition.order >= 1 && condition.order <= degree);
         FUZZ_REQUIRE(condition.value.size() == dimension);

@@ -6,6 +6,7 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "bspline/boundary.hpp"
@@ -54,10 +55,11 @@ struct Checked {
 
 class Spline {
  public:
-  // Takes a spline's parts: knots lambda_0..lambda_{m+2n}, strictly increasing and finite;
+  // Takes a spline's parts (degree 0..max_degree: degree 0, piecewise constant, is what
+  // derivative(n) makes; fits start at 1): knots lambda_0..lambda_{m+2n}, strictly increasing and finite;
   // coefficients row-major, (m + n) rows of `dimension` finite values; for a periodic spline
   // the last n rows repeat the first n. `boundary` records how it was made.
-  // Throws Error(parameter) for a degree out of 1..max_degree or a zero dimension, and
+  // Throws Error(parameter) for a degree out of 0..max_degree or a zero dimension, and
   // Error(data) for any inconsistent or non-finite part, naming it.
   Spline(int degree, std::size_t dimension, std::span<const double> knots, std::span<const double> coefficients,
          Boundary boundary);
@@ -94,6 +96,45 @@ class Spline {
 
   // One t; returns dimension() values.
   std::vector<double> evaluate(double t, int order = 0, std::optional<Extrapolation> mode = {}) const;
+
+  // Calculus (SciPy's BSpline.derivative / antiderivative / integrate / PPoly.roots), in
+  // core/src/derivative.cpp, integral.cpp and roots.cpp.
+
+  // d^k f / dt^k as a spline: degree n - k over lambda_k .. lambda_{m+2n-k}, the coefficients of
+  // the derivative recurrence (bspline/derivative.hpp). A periodic spline's is periodic; an open
+  // one's boundary is Boundary::open(). Evaluating it equals evaluate(t, k) up to rounding.
+  // Throws Error(parameter) for k < 0 or k > degree().
+  Spline derivative(int k = 1) const;
+
+  // The k-th antiderivative: degree n + k, zero at t_0 (and its derivatives of order 1..k-1
+  // there too), whose k-th derivative is this spline on the domain and on its extension
+  // (Extrapolation::extend: the end pieces integrated). One knot is added at each end per order
+  // (the seed's extension rule). The result is open (Boundary::open()), also for a periodic
+  // spline: its antiderivative grows by the integral over a period each period, so it is
+  // periodic only where that is zero; evaluated outside the domain it extends its end pieces.
+  // Throws Error(parameter) for k < 0 or a degree n + k above max_degree.
+  Spline antiderivative(int k = 1) const;
+
+  // The integral of each component over [a, b] (b < a: the negative of [b, a]), exact up to
+  // rounding: Gauss-Legendre on every knot span, compensated sums. Outside the domain the
+  // extrapolation rule (default: default_extrapolation()): extend integrates the end pieces,
+  // clamp the end values, periodic whole periods and the rest, nan gives NaN for any part
+  // outside, error refuses. Throws Error(parameter) for a non-finite a or b or periodic of an
+  // open spline, Error(domain) under Extrapolation::error for [a, b] not inside the domain.
+  std::vector<double> integral(double a, double b, std::optional<Extrapolation> mode = {}) const;
+
+  // Where component `component` equals `value` on [begin, end] (default: the domain), sorted:
+  // isolated roots (begin == end), each once whatever its multiplicity (a root on a knot, or of
+  // even multiplicity, included), and intervals where the spline equals the value identically
+  // (whole knot spans, merged). Simple roots to about 1e-15 of the domain's length.
+  // Throws Error(parameter) for a component out of range or a non-finite value, Error(domain)
+  // for a range not inside the domain or with end < begin.
+  struct Root {
+    double begin = 0, end = 0;
+    bool operator==(const Root&) const = default;
+  };
+  std::vector<Root> roots(double value = 0.0, std::size_t component = 0,
+                          std::optional<std::pair<double, double>> range = {}) const;
 
  private:
   int degree_;
