@@ -113,10 +113,15 @@ REAL span_reciprocal(bool next, int n, int p, int r) {
 }
 
 #ifdef BSPLINE_FLOAT64
-REAL span_knot(CurveRecord curve, uint j, int n, int k) { return knots[curve.knot_base + j - uint(n) + 1u + uint(k)]; }
+// float64 caches 2q knots around span j, q = n (degree 0: q = 1, l_j and l_{j+1}, which only
+// bound the span: its basis reads none).
+int cached_half(int n) { return max(n, 1); }
+REAL span_knot(CurveRecord curve, uint j, int n, int k) {
+  return knots[curve.knot_base + j - uint(cached_half(n)) + 1u + uint(k)];
+}
 // Where span j begins and ends in the cache's frame (float64: t itself).
-REAL span_begin(int n) { return lambda[n - 1]; }
-REAL span_end(int n) { return lambda[n]; }
+REAL span_begin(int n) { return lambda[cached_half(n) - 1]; }
+REAL span_end(int n) { return lambda[cached_half(n)]; }
 #else
 REAL span_begin(int n) { return REAL(0); }
 REAL span_end(int n) { return span_width; }
@@ -144,7 +149,7 @@ void set_span_width(CurveRecord curve, uint j, int n) {
 void load_span(CurveRecord curve, uint j, int n, int d) {
 #ifdef BSPLINE_FLOAT64
   for (int k = 0; k < 2 * MAX_DEGREE; ++k) {
-    if (k < 2 * n) lambda[k] = span_knot(curve, j, n, k);
+    if (k < 2 * cached_half(n)) lambda[k] = span_knot(curve, j, n, k);
   }
 #else
   for (int k = 0; k < WIDTHS; ++k) {
@@ -177,9 +182,9 @@ void load_span(CurveRecord curve, uint j, int n, int d) {
 void next_span(CurveRecord curve, uint j, int n, int d) {
 #ifdef BSPLINE_FLOAT64
   for (int k = 0; k < 2 * MAX_DEGREE; ++k) {
-    if (k < 2 * n - 1) {
+    if (k < 2 * cached_half(n) - 1) {
       lambda[k] = lambda[k + 1];
-    } else if (k == 2 * n - 1) {
+    } else if (k == 2 * cached_half(n) - 1) {
       lambda[k] = span_knot(curve, j, n, k);
     }
   }

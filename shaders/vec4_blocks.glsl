@@ -37,8 +37,8 @@ void copy_next_to_cache() {
 // one in the _next cache's (next true): float64's frame is t for both; float32's starts at l_j
 // for the span cache and at l_{j+1} for the _next one.
 #ifdef BSPLINE_FLOAT64
-REAL next_begin(int n) { return lambda_next[n - 1]; }
-REAL next_end(int n) { return lambda_next[n]; }
+REAL next_begin(int n) { return lambda_next[cached_half(n) - 1]; }
+REAL next_end(int n) { return lambda_next[cached_half(n)]; }
 REAL in_frame(REAL x, bool next) { return x; }
 #else
 REAL next_begin(int n) { return span_width; }

@@ -8,6 +8,9 @@ add_executable(bspline_tests
   test_basis.cpp
   test_banded.cpp
   test_boundary.cpp
+  test_not_a_knot.cpp
+  test_calculus.cpp
+  test_roots.cpp
   test_interpolate.cpp
   test_spline.cpp
   test_io.cpp
