@@ -15,6 +15,8 @@ add_executable(bspline_tests
   test_spline.cpp
   test_io.cpp
   test_cli.cpp
+  test_cli_calculus.cpp
+  test_scipy.cpp
   test_malformed_jobs.cpp
   test_vulkan.cpp
   test_batch.cpp
@@ -23,7 +25,8 @@ add_executable(bspline_tests
   test_limits.cpp
   test_resources.cpp)
 target_link_libraries(bspline_tests PRIVATE bspline::core bspline::vulkan bspline_vulkan_testing bspline_cli_lib GTest::gtest_main bspline_warnings)
-target_compile_definitions(bspline_tests PRIVATE BSPLINE_EXE="$<TARGET_FILE:bspline>")
+target_compile_definitions(bspline_tests PRIVATE BSPLINE_EXE="$<TARGET_FILE:bspline>"
+  BSPLINE_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(bspline_tests bspline)
 # The Vulkan tests (and the CLI's default --device auto) run on Mesa's lavapipe.
 file(GLOB lavapipe_icd /usr/share/vulkan/icd.d/lvp_icd.*.json)
