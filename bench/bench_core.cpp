@@ -108,6 +108,19 @@ int run(int argc, char** argv) {
               sorted_count);
   std::printf("random eval    %10.4f s  %8.1f Msamples/s  (%zu samples)\n", unsorted, m / unsorted / 1e6, m);
   std::printf("checksum       %.17g %.17g\n", y[sorted_count / 3], z[m / 2]);
+
+  // Calculus on the same spline: not-a-knot's fit beside natural's (target: within 10%), the
+  // integral over the domain and the roots of f (targets: each at most the fit's time).
+  bspline::Spline not_a_knot = bspline::interpolate(points, 3, bspline::Boundary::not_a_knot());
+  const double knot_fit = best_time(5, [&] { not_a_knot = bspline::interpolate(points, 3, bspline::Boundary::not_a_knot()); });
+  std::vector<double> integral;
+  const double integral_time = best_time(3, [&] { integral = spline.integral(a, b); });
+  std::vector<bspline::Spline::Root> roots;
+  const double roots_time = best_time(3, [&] { roots = spline.roots(0.0); });
+  std::printf("calculus       not-a-knot fit %.4f s (%.2fx natural's)   integral %.4f s (%.2fx the fit)   "
+              "roots %.4f s (%.2fx the fit, %zu roots)   checksum %.17g\n",
+              knot_fit, knot_fit / fit, integral_time, integral_time / fit, roots_time, roots_time / fit, roots.size(),
+              integral[0]);
   if (memory) {
     std::printf("peak memory    %10.3f GiB  (fit of m = 1e7 scalar points, cubic, whole process)\n",
                 peak_fit_memory_gib(10000001));
