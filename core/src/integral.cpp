@@ -63,34 +63,36 @@ std::vector<double> integrate_pieces(const Spline& spline, double a, double b) {
   const std::span<const double> knots = spline.knots();
   const auto n = static_cast<std::size_t>(spline.degree());
   const std::size_t first = n, last = n + spline.intervals() - 1;  // the real spans
-  // Segments: [a, b] cut at the interior knots t_1 .. t_{m-1} (the ends extend the end spans).
-  std::vector<double> cuts{a};
-  const auto begin = std::upper_bound(knots.begin() + static_cast<std::ptrdiff_t>(first + 1),
-                                      knots.begin() + static_cast<std::ptrdiff_t>(last + 1), a);
-  for (auto it = begin; it != knots.begin() + static_cast<std::ptrdiff_t>(last + 1) && *it < b; ++it) {
-    cuts.push_back(*it);
-  }
-  cuts.push_back(b);
+  // Segments: [a, b] cut at the interior knots t_1 .. t_{m-1} (the ends extend the end spans),
+  // taken a block at a time so that the work arrays stay small and in cache.
+  const auto interior_end = knots.begin() + static_cast<std::ptrdiff_t>(last + 1);
+  auto next_knot = std::upper_bound(knots.begin() + static_cast<std::ptrdiff_t>(first + 1), interior_end, a);
   const GaussRule rule = gauss_legendre(static_cast<int>(n / 2 + 1));
   const std::size_t q = rule.nodes.size();
-  std::vector<double> nodes, weights;
-  nodes.reserve((cuts.size() - 1) * q);
-  weights.reserve(nodes.capacity());
-  for (std::size_t s = 0; s + 1 < cuts.size(); ++s) {
-    const double half = 0.5 * (cuts[s + 1] - cuts[s]);
-    const double middle = 0.5 * (cuts[s + 1] + cuts[s]);
-    for (std::size_t i = q; i-- > 0;) {  // increasing nodes: sorted samples cost O(1) each
-      nodes.push_back(middle + half * rule.nodes[i]);
-      weights.push_back(half * rule.weights[i]);
+  constexpr std::size_t block = 4096;  // segments a block
+  std::vector<double> nodes, weights, values;
+  nodes.reserve(block * q);
+  weights.reserve(block * q);
+  std::vector<CompensatedSum> sums(d);
+  for (double lo = a; lo < b;) {
+    nodes.clear();
+    weights.clear();
+    for (std::size_t s = 0; s < block && lo < b; ++s) {
+      const double hi = next_knot != interior_end && *next_knot < b ? *next_knot++ : b;
+      const double half = 0.5 * (hi - lo), middle = 0.5 * (hi + lo);
+      for (std::size_t i = q; i-- > 0;) {  // increasing nodes: sorted samples cost O(1) each
+        nodes.push_back(middle + half * rule.nodes[i]);
+        weights.push_back(half * rule.weights[i]);
+      }
+      lo = hi;
+    }
+    values.resize(nodes.size() * d);
+    spline.evaluate(nodes, values, 0, Extrapolation::extend);
+    for (std::size_t k = 0; k < d; ++k) {
+      for (std::size_t i = 0; i < nodes.size(); ++i) sums[k].add(weights[i] * values[i * d + k]);
     }
   }
-  std::vector<double> values(nodes.size() * d);
-  spline.evaluate(nodes, values, 0, Extrapolation::extend);
-  for (std::size_t k = 0; k < d; ++k) {
-    CompensatedSum sum;
-    for (std::size_t i = 0; i < nodes.size(); ++i) sum.add(weights[i] * values[i * d + k]);
-    result[k] = sum.value();
-  }
+  for (std::size_t k = 0; k < d; ++k) result[k] = sums[k].value();
   return result;
 }
 
