@@ -103,6 +103,49 @@ inline Row row_at(const Problem& problem, std::size_t r) {
   return condition_row(problem, problem.right[r - a - point_rows]);
 }
 
+// A jump row narrowed to the columns of an order-1 condition row at its end, by row
+// operations with the point rows (the same solution, a band no wider than natural's): at the
+// left end its columns past n - 1 are eliminated, last first, each with the point row that ends
+// there; at the right end its columns before m, first first, with the point row that begins
+// there. values holds the row over columns first .. first + count - 1 (row_entries'); returns
+// the new first column, with count updated, and calls subtracted(i, factor) for each point row
+// i taken `factor` times, so that the caller changes a right-hand side alike.
+template <typename Subtracted>
+std::size_t narrow_jump_row(const Problem& problem, std::span<const double> knots, const EndCondition& c,
+                            std::array<double, max_degree + 2>& values, std::size_t first, std::size_t& count,
+                            Subtracted&& subtracted) {
+  const int degree = problem.degree;
+  const auto n = static_cast<std::size_t>(degree);
+  const std::size_t m = problem.intervals();
+  const std::size_t low = c.end == End::left ? 0 : m, high = low + n - 1;  // the columns to keep
+  const std::size_t window_first = std::min(first, low);
+  std::array<double, 2 * max_degree + 3> row{};  // columns window_first ..
+  for (std::size_t q = 0; q < count; ++q) row[first + q - window_first] = values[q];
+  const std::size_t window_last = std::max(first + count - 1, high);
+  std::array<double, max_degree + 1> N;
+  auto eliminate = [&](std::size_t q, std::size_t i, std::size_t pivot) {  // column q with point row i
+    basis_functions(knots, degree, i + n, problem.points.t[i], 0, N);
+    const double factor = row[q - window_first] / N[pivot];
+    for (std::size_t s = 0; s < n; ++s) row[i + s - window_first] -= factor * N[s];
+    row[q - window_first] = 0.0;
+    subtracted(i, factor);
+  };
+  if (c.end == End::left) {
+    for (std::size_t q = window_last; q > high; --q) eliminate(q, q - n + 1, n - 1);
+  } else {
+    for (std::size_t q = window_first; q < low; ++q) eliminate(q, q, 0);
+  }
+  for (std::size_t q = 0; q < n; ++q) values[q] = row[low + q - window_first];
+  count = n;
+  return low;
+}
+
+// The end condition of row r (r not a point row).
+inline const EndCondition& condition_of(const Problem& problem, std::size_t r) {
+  const std::size_t a = problem.left.size();
+  return r < a ? problem.left[r] : problem.right[r - a - problem.intervals() - 1];
+}
+
 // Visits the rows in system order (the point rows only if include_points).
 template <typename Visit>
 void for_each_row(const Problem& problem, Visit&& visit, bool include_points = true) {
@@ -116,22 +159,22 @@ void for_each_row(const Problem& problem, Visit&& visit, bool include_points = t
 }
 
 // Where the nonzeros of an open system's rows may lie: a left row of order k < n holds columns
-// 0 .. n-1 (order n: 0 .. n; a jump across t_k: k-1 .. k+n); point row a + i columns i ..
-// i+n-1 (N_{i+n} vanishes at its own first knot t_i, and N_{m-1} at t_m); a right row m ..
-// m+n-1 (order n: m-1 .. m+n-1; a jump across t_{m-k}: m-k-1 .. m-k+n). First columns are
-// lowered to those of any later row, so that they never decrease.
+// 0 .. n-1 (order n: 0 .. n; a jump, narrowed: 0 .. n-1); point row a + i columns i .. i+n-1
+// (N_{i+n} vanishes at its own first knot t_i, and N_{m-1} at t_m); a right row m .. m+n-1
+// (order n: m-1 .. m+n-1; a jump, narrowed: m .. m+n-1). First columns are lowered to those of
+// any later row, so that they never decrease.
 class OpenRowColumns {
  public:
   explicit OpenRowColumns(const Problem& problem)
       : a_(problem.left.size()), m_(problem.intervals()), n_(static_cast<std::size_t>(problem.degree)) {
     for (std::size_t r = 0; r < a_; ++r) {
       const EndCondition& c = problem.left[r];
-      left_[r] = {0, c.across > 0 ? c.across + n_ : (c.order < problem.degree ? n_ - 1 : n_)};
+      left_[r] = {0, c.across > 0 || c.order < problem.degree ? n_ - 1 : n_};
     }
     bottom_first_ = m_;
     for (std::size_t k = problem.right.size(); k-- > 0;) {
       const EndCondition& c = problem.right[k];
-      const std::size_t first = c.across > 0 ? m_ - c.across - 1 : (c.order < problem.degree ? m_ : m_ - 1);
+      const std::size_t first = c.across > 0 || c.order < problem.degree ? m_ : m_ - 1;
       bottom_first_ = std::min(bottom_first_, first);
       right_[k] = {bottom_first_, m_ + n_ - 1};
     }
@@ -232,7 +275,16 @@ class OpenRows {
     std::array<double, max_degree + 2> N;
     const Row row = row_at(problem_, r);
     std::size_t count = 0;
-    const std::size_t first_coefficient = row_entries(knots_, static_cast<int>(degree()), row, N, count);
+    std::size_t first_coefficient = row_entries(knots_, static_cast<int>(degree()), row, N, count);
+    std::copy(row.target, row.target + rhs.size(), rhs.begin());
+    if (row.jump) {
+      const std::size_t d = rhs.size();
+      const double* p = problem_.points.values.data();
+      first_coefficient = narrow_jump_row(problem_, knots_, condition_of(problem_, r), N, first_coefficient, count,
+                                          [&](std::size_t i, double factor) {
+                                            for (std::size_t k = 0; k < d; ++k) rhs[k] -= factor * p[i * d + k];
+                                          });
+    }
     const ColumnRange range = columns(r);
     for (std::size_t k = 0; k < count; ++k) {
       const double value = N[k];
@@ -241,7 +293,6 @@ class OpenRows {
       if (column < range.first || column > range.last) throw overflow_error(r, row.t);
       entries[column - range.first] = value;
     }
-    std::copy(row.target, row.target + rhs.size(), rhs.begin());
   }
 
   const Problem& problem_;
@@ -258,7 +309,7 @@ CollocationSystem build_system(const Problem& problem);
 void unknowns_to_coefficients(const Problem& problem, std::span<const double> x, detail::Vector<double>& c);
 
 // d - A c for the spline with coefficients c, row by row (into `residual` when it is not
-// empty), and the worst relative miss: point rows against max |p|, condition rows against
+// empty, the jump rows' narrowed as the factorization holds them), and the worst relative miss: point rows against max |p|, condition rows against
 // their own magnitude. NaN if anything overflowed.
 double residual(const Problem& problem, std::span<const double> knots, std::span<const double> c,
                 std::span<double> residual, bool include_points = true);
