@@ -72,6 +72,7 @@ awk '
   function keep(name, value) { if (!((side, name) in best) || value < best[side, name]) best[side, name] = value }
   side == 1 && /^fit /         { keep("fit", $2) }
   side == 1 && /^sorted eval/  { keep("sorted", $3) }
+  side == 1 && /^calculus/     { keep("not_a_knot", $4); keep("integral", $9); keep("roots", $15) }
   /^random eval/               { count = $7; gsub(/[^0-9]/, "", count); keep("random", $3 / count) }
   side == 2 && /^make_interp/  { keep("fit", $2) }
   side == 2 && /^CubicSpline/  { keep("cubic", $2) }
@@ -83,6 +84,9 @@ awk '
       best[1, "sorted"], best[2, "sorted"], best[2, "sorted"] / best[1, "sorted"]
     printf "random eval  %.3g s a sample   BSpline %.3g s a sample (%.0fx)\n",
       best[1, "random"], best[2, "random"], best[2, "random"] / best[1, "random"]
+    printf "calculus     not-a-knot fit %.4f s (%.2fx natural)   integral over the domain %.4f s (%.2fx the fit)   roots %.4f s (%.2fx the fit)\n",
+      best[1, "not_a_knot"], best[1, "not_a_knot"] / best[1, "fit"], best[1, "integral"],
+      best[1, "integral"] / best[1, "fit"], best[1, "roots"], best[1, "roots"] / best[1, "fit"]
   }' "$work/ours.txt" "$work/theirs.txt"
 
 echo "== Vulkan (bench_vulkan, on the device --device auto picks; VK_DRIVER_FILES selects lavapipe)"

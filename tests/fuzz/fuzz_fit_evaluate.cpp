@@ -18,12 +18,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::size_t dimension = 1 + data[1] % 3;
   const bool gaps = (data[2] & 1) != 0;
   bspline::Boundary boundary;
-  switch ((data[2] >> 1) % 4) {
+  switch ((data[2] >> 1) % 6) {
     case 0:
       boundary = bspline::Boundary::natural();
       break;
     case 1:
       boundary = bspline::Boundary::periodic();
+      break;
+    case 2:
+      boundary = bspline::Boundary::not_a_knot();
+      break;
+    case 3:
+      boundary = bspline::Boundary::clamped();
       break;
     default: {  // n - 1 first-and-higher derivative conditions, alternating ends
       std::vector<bspline::EndCondition> conditions;
