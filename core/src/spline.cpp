@@ -163,7 +163,8 @@ void evaluate_samples(const EvaluationJob& job, std::span<const double> t, std::
       continue;
     }
     if (x == b && job.periodic) x = a;  // exact periodicity: the seam's knots carry rounding of + P
-    if (!(x >= knots[hint] && x < knots[hint + 2])) hint = uniform_guess(x);
+    // (hint + 2 is a knot for degrees >= 1; degree 0 has no knot past t_m)
+    if (!(x >= knots[hint] && x < knots[std::min(hint + 2, knots.size() - 1)])) hint = uniform_guess(x);
     const std::size_t j = find_span(knots, n, x, hint);
     hint = j;
     update_span_reciprocals<FixedDegree>(knots, n, j, cached_span, inverse);
