@@ -1,9 +1,10 @@
 // Spline::roots: span by span, the spans whose coefficients (the convex hull of the piece) all
 // lie on one side of the value are skipped; the others are turned into Bezier form (the
-// blossom at the span's ends) and their roots isolated between the critical points (the
-// derivative's roots, found the same way one degree down) and refined by bisection with
-// regula falsi steps. A critical point where the polynomial vanishes to rounding is a root of
-// even multiplicity; a span where every Bezier coefficient does is an interval of roots.
+// blossom at the span's ends); one sign change among the Bezier coefficients brackets one
+// root by the span's ends, otherwise the roots are isolated between the critical points (the
+// derivative's roots, found the same way one degree down); each is refined by regula falsi
+// (Illinois). A critical point where the polynomial vanishes to rounding is a root of even
+// multiplicity; a span whose coefficients all equal the value to rounding is an interval.
 #include <algorithm>
 #include <array>
 #include <cmath>
