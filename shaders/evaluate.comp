@@ -55,7 +55,7 @@ layout(constant_id = BSPLINE_SPEC_ANY_PERIODIC) const int ANY_PERIODIC = 1;
 // pipeline's creation on the block code even where a constant leaves it out.
 // float32 evaluates its end spans' pieces in Taylor form (near_an_end).
 #ifdef BSPLINE_FLOAT64
-const bool TAYLOR_ENDS = true;
+const bool TAYLOR_ENDS = false;
 #else
 const bool TAYLOR_ENDS = true;
 #endif

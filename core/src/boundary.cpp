@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "bspline/error.hpp"
@@ -11,6 +12,16 @@ namespace bspline {
 namespace {
 
 Error bad_spec(const std::string& what) { return Error(ErrorKind::parameter, what); }
+
+// The boundaries a single word names (natural, not-a-knot, clamped, periodic, open), if `item`
+// is one.
+std::optional<Boundary> named_boundary(std::string_view item) {
+  for (const Boundary& named : {Boundary::natural(), Boundary::not_a_knot(), Boundary::clamped(), Boundary::periodic(),
+                                Boundary::open()}) {
+    if (item == to_string(named)) return named;
+  }
+  return std::nullopt;
+}
 
 char end_letter(End end) { return end == End::left ? 'L' : 'R'; }
 
@@ -70,13 +81,12 @@ Boundary parse_boundary(std::string_view spec) {
   }
   if (items.empty())
     throw bad_spec("boundary conditions: empty specification (use natural, periodic or L<order>=<value> items)");
-  for (const Boundary named : {Boundary::natural(), Boundary::not_a_knot(), Boundary::clamped(), Boundary::periodic(),
-                               Boundary::open()}) {
-    if (items.size() == 1 && items[0] == to_string(named)) return named;
+  if (items.size() == 1) {
+    if (std::optional<Boundary> named = named_boundary(items[0])) return *named;
   }
   std::vector<EndCondition> conditions;
   for (std::string_view item : items) {
-    if (item == "natural" || item == "not-a-knot" || item == "clamped" || item == "periodic" || item == "open") {
+    if (named_boundary(item)) {
       throw bad_spec("boundary conditions: '" + std::string(item) + "' cannot be combined with other items");
     }
     conditions.push_back(parse_item(item));

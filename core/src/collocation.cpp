@@ -143,16 +143,18 @@ double residual(const Problem& problem, std::span<const double> knots, std::span
       },
       include_points);
   if (!residual.empty() && include_points) {  // jump rows: as narrow_jump_row made them
-    for (std::size_t r = 0; r < problem.size(); ++r) {
-      const Row row = row_at(problem, r);
-      if (!row.jump) continue;
-      std::size_t count = 0;
-      const std::size_t first = row_entries(knots, n, row, N, count);
-      const std::size_t a = problem.left.size();
-      narrow_jump_row(problem, knots, condition_of(problem, r), N, first, count, [&](std::size_t i, double factor) {
-        for (std::size_t k = 0; k < d; ++k) residual[r * d + k] -= factor * residual[(a + i) * d + k];
-      });
-    }
+    const std::size_t a = problem.left.size();
+    for_each_row(
+        problem,
+        [&](std::size_t r, const Row& row) {
+          if (!row.jump) return;
+          std::size_t count = 0;
+          const std::size_t first = row_entries(knots, n, row, N, count);
+          narrow_jump_row(problem, knots, condition_of(problem, r), N, first, count, [&](std::size_t i, double factor) {
+            for (std::size_t k = 0; k < d; ++k) residual[r * d + k] -= factor * residual[(a + i) * d + k];
+          });
+        },
+        false);
   }
   return worst;
 }

@@ -309,8 +309,9 @@ CollocationSystem build_system(const Problem& problem);
 void unknowns_to_coefficients(const Problem& problem, std::span<const double> x, detail::Vector<double>& c);
 
 // d - A c for the spline with coefficients c, row by row (into `residual` when it is not
-// empty, the jump rows' narrowed as the factorization holds them), and the worst relative miss: point rows against max |p|, condition rows against
-// their own magnitude. NaN if anything overflowed.
+// empty, the jump rows' narrowed as the factorization holds them), and the worst relative
+// miss: point rows against max |p|, condition rows against their own magnitude. NaN if
+// anything overflowed.
 double residual(const Problem& problem, std::span<const double> knots, std::span<const double> c,
                 std::span<double> residual, bool include_points = true);
 

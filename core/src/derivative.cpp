@@ -29,10 +29,6 @@ std::vector<double> derivative_coefficients(const Spline& spline, int order) {
   return c;
 }
 
-}  // namespace bspline
-
-namespace bspline {
-
 Spline Spline::derivative(int k) const {
   if (k < 0 || k > degree_) {
     throw Error(ErrorKind::parameter, "derivative order " + std::to_string(k) + " of a degree-" +
@@ -44,8 +40,7 @@ Spline Spline::derivative(int k) const {
   const std::size_t rows = c.size() / d;
   if (periodic()) {  // the wrapped rows repeat the first ones bit for bit, as a periodic spline's must
     const std::size_t m = intervals();
-    for (std::size_t i = m; i < rows; ++i) std::copy_n(c.begin() + static_cast<std::ptrdiff_t>((i - m) * d), d,
-                                                      c.begin() + static_cast<std::ptrdiff_t>(i * d));
+    for (std::size_t i = m * d; i < rows * d; ++i) c[i] = c[i - m * d];
   }
   const std::span<const double> knots = knots_;
   return Spline(degree_ - k, d, knots.subspan(order, knots.size() - 2 * order), c,

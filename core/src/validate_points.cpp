@@ -82,11 +82,13 @@ Validated validate_interpolation(const Points& points, int degree, const Boundar
     for (std::size_t k = 0; k < d; ++k) {
       const double first = points.values[k];
       const double last = points.values[m * d + k];
+      if (first == last) continue;
       double largest = 0.0;
-      for (std::size_t i = 0; first != last && i <= m; ++i) largest = std::max(largest, std::abs(points.values[i * d + k]));
+      for (std::size_t i = 0; i <= m; ++i) largest = std::max(largest, std::abs(points.values[i * d + k]));
       if (!(std::abs(last - first) <= 4 * 0x1p-52 * largest)) {
         throw Error(ErrorKind::data,
-                    "periodic interpolation needs p[" + std::to_string(m) + "] = p[0] (to 4 * 2^-52 of max |p|), but p[" + std::to_string(m) +
+                    "periodic interpolation needs p[" + std::to_string(m) + "] = p[0] (to 4 * 2^-52 of max |p|), but p[" +
+                        std::to_string(m) +
                         "]" + (d > 1 ? "[" + std::to_string(k) + "]" : std::string()) + " = " + format_number(last) +
                         " and p[0]" + (d > 1 ? "[" + std::to_string(k) + "]" : std::string()) + " = " +
                         format_number(first),

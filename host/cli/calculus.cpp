@@ -5,16 +5,16 @@
 #include "bspline/error.hpp"
 #include "commands.hpp"
 #include "output.hpp"
+#include "spline_json.hpp"
 
 namespace bspline::cli {
 namespace {
 
 Error usage_error(const std::string& message) { return Error(ErrorKind::parameter, message); }
 
-// A number with 17 significant digits: what reads back to the same double.
 std::string exact(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", value);
+  std::string text;
+  append_number(text, value);
   return text;
 }
 
@@ -42,7 +42,7 @@ void run_integral(const IntegralOptions& options) {
   std::string line;
   for (std::size_t k = 0; k < integrals.size(); ++k) {
     if (k > 0) line += ',';
-    line += exact(integrals[k]);
+    append_number(line, integrals[k]);
   }
   std::printf("%s\n", line.c_str());
 }
@@ -64,7 +64,11 @@ void run_roots(const RootsOptions& options) {
   }
   std::string text;
   for (const Spline::Root& root : roots) {
-    text += root.begin == root.end ? exact(root.begin) : exact(root.begin) + ":" + exact(root.end);
+    append_number(text, root.begin);
+    if (root.end != root.begin) {
+      text += ':';
+      append_number(text, root.end);
+    }
     text += '\n';
   }
   OutputFile file(options.output);
