@@ -7,6 +7,9 @@ option(BSPLINE_BUILD_VULKAN "Build bspline::vulkan, the Vulkan evaluator" ON)
 option(BSPLINE_BUILD_CLI "Build the bspline command-line tool (needs the Vulkan layer, CLI11, nlohmann-json, libpng)" ON)
 option(BSPLINE_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(BSPLINE_FUZZ "Build the fuzz targets with libFuzzer (clang; implies the sanitizers)" OFF)
+# Default ON: python/CMakeLists.txt builds the module where pybind11, the interpreter and numpy
+# are found and says plainly when it skips it.
+option(BSPLINE_BUILD_PYTHON "Build the bspline_vk Python module (needs pybind11, python3-dev, numpy)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -14,6 +17,8 @@ endif()
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+# The static libraries also go into the Python module, a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 include(GNUInstallDirs)
 
@@ -57,6 +62,11 @@ if((BSPLINE_BUILD_TESTS OR BSPLINE_FUZZ) AND BSPLINE_BUILD_CLI)
 endif()
 if(BSPLINE_BUILD_BENCH AND BSPLINE_BUILD_CLI)
   add_subdirectory(bench)
+endif()
+if(BSPLINE_BUILD_PYTHON AND BSPLINE_BUILD_VULKAN)
+  add_subdirectory(python)
+elseif(BSPLINE_BUILD_PYTHON)
+  message(STATUS "bspline_vk (Python): skipped, it needs the Vulkan layer (BSPLINE_BUILD_VULKAN is OFF)")
 endif()
 
 # find_package(bspline) support: bspline::core (and, with the Vulkan layer, bspline::vulkan).

@@ -16,10 +16,10 @@
 
 #include "bspline/basis.hpp"
 #include "bspline/error.hpp"
+#include "bspline/grid.hpp"
 #include "bspline/interpolate.hpp"
 #include "bspline/vulkan/context.hpp"
 #include "bspline/vulkan/evaluator.hpp"
-#include "grid.hpp"
 #include "io.hpp"
 #include "output.hpp"
 #include "spline_json.hpp"

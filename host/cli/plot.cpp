@@ -6,8 +6,8 @@
 #include <string_view>
 
 #include "bspline/error.hpp"
+#include "bspline/grid.hpp"
 #include "bspline/vulkan/context.hpp"
-#include "grid.hpp"
 #include "output.hpp"
 
 namespace bspline::cli {

@@ -1,12 +1,13 @@
 // The positions of `bspline sample`'s uniform grid, numpy.linspace's rule: sample i of `total`
 // over [a, b] is i * step + a with step = (b - a) / (total - 1), and the last is b exactly (the
-// rule the Vulkan evaluator computes on the device). Shared by sample and plot.
+// rule the Vulkan evaluator computes on the device). Shared by the CLI (sample, plot) and the
+// Python module.
 #pragma once
 
 #include <cstddef>
 #include <span>
 
-namespace bspline::cli {
+namespace bspline {
 
 // Writes the positions of samples first .. first + t.size() - 1 into t.
 inline void grid_positions(std::size_t first, std::size_t total, double a, double b, std::span<double> t) {
@@ -15,4 +16,4 @@ inline void grid_positions(std::size_t first, std::size_t total, double a, doubl
   if (!t.empty() && first + t.size() == total && total > 1) t.back() = b;
 }
 
-}  // namespace bspline::cli
+}  // namespace bspline
