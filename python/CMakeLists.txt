@@ -55,7 +55,8 @@ if(BSPLINE_BUILD_TESTS AND BSPLINE_BUILD_CLI)
   file(GLOB lavapipe_icd /usr/share/vulkan/icd.d/lvp_icd.*.json)
   list(GET lavapipe_icd 0 lavapipe_icd)
   set(environment "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "VK_DRIVER_FILES=${lavapipe_icd}"
-    "BSPLINE_EXE=$<TARGET_FILE:bspline>" "PYTHONDONTWRITEBYTECODE=1")
+    "BSPLINE_EXE=$<TARGET_FILE:bspline>" "PYTHONDONTWRITEBYTECODE=1" "BSPLINE_BUILD_DIR=${PROJECT_BINARY_DIR}"
+    "BSPLINE_PYTHON_INSTALL_DIR=${BSPLINE_PYTHON_INSTALL_DIR}")
   if(BSPLINE_SANITIZE)
     # The interpreter is not built with the sanitizers: their runtime is preloaded into it, and
     # leak checking is off (CPython keeps its arenas to the end).

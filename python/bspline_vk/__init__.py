@@ -22,9 +22,9 @@ def make_interp_spline(x, y, k=3, t=None, bc_type=None, axis=0, check_finite=Tru
     """The interpolating B-spline of degree k through (x, y), as scipy.interpolate.make_interp_spline.
 
     x: strictly increasing, shape (m + 1,). y: any shape with m + 1 entries along `axis`, real or
-    complex. bc_type: None or "not-a-knot" (the default, odd k), "natural", "clamped", "periodic",
-    or a pair (left, right) of lists of (order, value) pairs (k - 1 in all), either of which may
-    also be "natural", "clamped" or None. Knots follow the seed's rule (one at every x and k
+    complex. bc_type: None or "not-a-knot" (the default), "natural", "clamped", "periodic" (these
+    four for odd k), or a pair (left, right) of lists of (order, value) pairs (k - 1 in all), either
+    of which may also be "natural", "clamped" or None. Knots follow the seed's rule (one at every x and k
     beyond each end), so `t` must be None; inputs are always checked (check_finite is accepted
     for SciPy's signature). Raises ValueError naming what is wrong.
     """
@@ -97,8 +97,8 @@ def _points(x, y, axis):
     return x, np.ascontiguousarray(y, dtype=np.float64).reshape(y.shape[0], -1), shape, False, axis
 
 
-_EVEN_HELP = ("give bc_type='periodic', or a pair of (order, value) lists with k - 1 = {n} condition(s) in all, "
-              "e.g. bc_type=([(1, 0.0)], [])")
+_EVEN_HELP = ("give a pair of (order, value) lists with k - 1 = {n} condition(s) in all, "
+              "e.g. bc_type=([(1, 0.0)], None), or use an odd k")
 
 
 def _boundary(bc_type, k, shape, is_complex):
@@ -111,6 +111,11 @@ def _boundary(bc_type, k, shape, is_complex):
         return "not-a-knot"
     if isinstance(bc_type, str):
         if bc_type == "periodic":
+            if k % 2 == 0:
+                raise ValueError(f"k={k} with bc_type='periodic': SciPy builds even-degree periodic splines on knots "
+                                 f"between the data sites, which the seed's knot vector (a knot at every x) cannot "
+                                 f"give; use an odd k, or a pair of (order, value) lists with k - 1 = {k - 1} "
+                                 f"condition(s) in all, e.g. bc_type=([(1, 0.0)], None)")
             return "periodic"
         if bc_type not in ("natural", "clamped"):
             raise ValueError(f"bc_type {bc_type!r}: expected None, 'not-a-knot', 'natural', 'clamped', 'periodic' "

@@ -166,7 +166,11 @@ std::unique_ptr<PyBatch> fit_all(const py::list& problems, int k) {
   }
   std::vector<Spline> splines = [&] {
     const py::gil_scoped_release unlocked;
-    return interpolate_all(curves);
+    try {
+      return interpolate_all(curves);
+    } catch (const Error& e) {
+      throw Error(e.kind(), in_scipy_names(e.what()), e.index());
+    }
   }();
   return std::make_unique<PyBatch>(std::move(splines), std::move(shapes));
 }

@@ -179,6 +179,15 @@ std::unique_ptr<PySpline> antiderivative(const PySpline& self, int nu) {
 
 }  // namespace
 
+std::string in_scipy_names(std::string message) {
+  // The core names the points (t_i, p_i), the seed's names; here they are x[i] and y[i].
+  for (std::size_t at = 0; (at = message.find('[', at)) != std::string::npos; ++at) {
+    const bool word = at == 1 || (at >= 2 && message[at - 2] == ' ');
+    if (at >= 1 && word && (message[at - 1] == 't' || message[at - 1] == 'p')) message[at - 1] = message[at - 1] == 't' ? 'x' : 'y';
+  }
+  return message;
+}
+
 Boundary boundary_of(py::handle spec) {
   if (py::isinstance<py::str>(spec)) return parse_boundary(spec.cast<std::string>());
   std::vector<EndCondition> conditions;
@@ -201,7 +210,11 @@ std::unique_ptr<PySpline> fit(py::handle x, py::handle y, int k, py::handle boun
                       shape.dimension()};
   Spline spline = [&] {
     const py::gil_scoped_release unlocked;
-    return interpolate(points, k, ends);
+    try {
+      return interpolate(points, k, ends);
+    } catch (const Error& e) {
+      throw Error(e.kind(), in_scipy_names(e.what()), e.index());
+    }
   }();
   py::object extrapolate = spline.periodic() ? py::object(py::str("periodic")) : py::object(py::bool_(true));
   return std::make_unique<PySpline>(std::move(spline), std::move(shape), axis, std::move(extrapolate));

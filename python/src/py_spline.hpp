@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <utility>
 
 #include "arrays.hpp"
@@ -56,6 +57,10 @@ class PySpline {
 // ("not-a-knot", "natural", "clamped", "periodic"), or a list of (end, order, values) items with
 // end "left" or "right" and values one per component.
 Boundary boundary_of(py::handle spec);
+
+// A message of the core about the points with SciPy's names for them: t[i] becomes x[i] and
+// p[i] becomes y[i].
+std::string in_scipy_names(std::string message);
 
 void bind_spline(py::module_& module);
 
