@@ -2,6 +2,20 @@
 # and a thin pure-Python layer (bspline_vk/) for SciPy's conventions. The build puts the package
 # in build/python/bspline_vk, so `PYTHONPATH=build/python python3 -c "import bspline_vk"` works.
 find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+if(NOT Python3_FOUND AND NOT DEFINED CACHE{BSPLINE_PYTHON_RETRIED} AND EXISTS /usr/bin/python3)
+  # The first python3 on PATH (a pyenv or venv one, say) may lack numpy: try Debian's own.
+  set(BSPLINE_PYTHON_RETRIED ON CACHE INTERNAL "")
+  get_cmake_property(cached CACHE_VARIABLES)
+  get_cmake_property(scoped VARIABLES)
+  foreach(variable ${cached} ${scoped})
+    if(variable MATCHES "^_?Python3_")
+      unset(${variable} CACHE)
+      unset(${variable})
+    endif()
+  endforeach()
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter bspline_vk is built for")
+  find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+endif()
 if(NOT Python3_FOUND)
   message(STATUS "bspline_vk (Python): skipped, no interpreter with headers and numpy was found "
                  "(python3-dev, python3-numpy; or -DPython3_EXECUTABLE=...)")
