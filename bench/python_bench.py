@@ -5,7 +5,8 @@
 1. fit + evaluate: an m = 1e6 natural cubic, fitted and evaluated at 1e7 sorted points (s(xs)),
    against make_interp_spline + BSpline.__call__;
 2. sample: s.sample(10_000_000, precision="f32") on the Vulkan device "auto" picks, against
-   SciPy's s(np.linspace(...)); the first call (which opens the device and uploads) apart;
+   SciPy's s(np.linspace(...)), for that spline (10 samples an interval) and for a dense one
+   (m = 1e4: 1000 samples an interval); the first call (which opens the device) apart;
 3. call overhead: one scalar s(0.5), against SciPy's.
 Single thread on SciPy's side (OPENBLAS_NUM_THREADS=1, set by bench/run.sh).
 """
@@ -58,6 +59,9 @@ def main():
     s = bv.make_interp_spline(x, y, bc_type="natural")
     r = si.make_interp_spline(x, y, bc_type="natural")
     first = seconds(lambda: s.sample(10_000_000, precision="f32"))
+    xd = np.linspace(0.0, 100.0, 10_001)
+    dense, dense_scipy = bv.make_interp_spline(xd, np.sin(xd)), si.make_interp_spline(xd, np.sin(xd))
+    dense.sample(1000, precision="f32")
     grid = s.sample(10_000_000, precision="f32")
     worst = np.abs(grid - r(xs)).max() / np.abs(r(xs)).max()
 
@@ -71,6 +75,8 @@ def main():
         keep("scipy_fit_eval", seconds(lambda: si.make_interp_spline(x, y, bc_type="natural")(xs)))
         keep("ours_sample", seconds(lambda: s.sample(10_000_000, precision="f32")))
         keep("scipy_sample", seconds(lambda: r(np.linspace(x[0], x[-1], 10_000_000))))
+        keep("ours_dense", seconds(lambda: dense.sample(10_000_000, precision="f32")))
+        keep("scipy_dense", seconds(lambda: dense_scipy(np.linspace(0.0, 100.0, 10_000_000))))
         keep("ours_call", per_call(s))
         keep("scipy_call", per_call(r))
 
@@ -80,6 +86,7 @@ def main():
     print(f"best of {rounds} rounds, alternating with SciPy")
     line("fit + s(xs)", best["ours_fit_eval"], best["scipy_fit_eval"])
     line("sample f32", best["ours_sample"], best["scipy_sample"])
+    line("  dense", best["ours_dense"], best["scipy_dense"])
     print(f"{'':<14} first sample call {first:.4g} s (opens the device, compiles, uploads); float32 worst "
           f"{worst:.3g} of max |f|")
     line("s(0.5)", best["ours_call"], best["scipy_call"], unit=" us", scale=1e6)

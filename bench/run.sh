@@ -95,6 +95,13 @@ device_bench bench_vulkan 100000000 ${BILLION:+--billion}
 echo "== batches (bench_batch: 1e4 curves x 1e3 samples in one dispatch, and the batch's CPU fit)"
 device_bench bench_batch
 
+echo "== Python: bspline_vk against SciPy in one process (bench/python_bench.py)"
+if [ -d "$build/python/bspline_vk" ]; then
+  PYTHONPATH="$build/python" py "$here/python_bench.py" "$rounds"
+else
+  echo "skipped: $build has no Python module (see the configure step's bspline_vk line)"
+fi
+
 echo "== end to end: 10,000,000 samples of an m = 1e6 natural cubic to .f32"
 py "$here/scipy_bench.py" --points 1000000 "$work/pts.npy"
 ours=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 --device cpu -o "$work/ours.f32")

@@ -23,6 +23,7 @@ add_executable(bspline_tests
   test_float32.cpp
   test_plot.cpp
   test_limits.cpp
+  test_long_runs.cpp
   test_resources.cpp)
 target_link_libraries(bspline_tests PRIVATE bspline::core bspline::vulkan bspline_vulkan_testing bspline_cli_lib GTest::gtest_main bspline_warnings)
 target_compile_definitions(bspline_tests PRIVATE BSPLINE_EXE="$<TARGET_FILE:bspline>"

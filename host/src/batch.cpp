@@ -114,13 +114,14 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
     state->samples += request.count;
     intervals += curves[i].intervals;
   }
-  const std::int32_t lanes = dispatcher.lanes(state->samples, intervals);
+  const std::int32_t lanes = dispatcher.lanes(state->samples, intervals, true);
   // A curve of at least 8 runs starts a run of the shader's (a team's runs where lanes
   // interleave), so that no run spans into it: on lavapipe the lane that would change curves
   // mid-run makes its whole SIMD vector wait for that curve's setup. The gaps (under 1/8 of
   // such a curve's samples) are dispatched and skipped; shorter curves are packed as they come.
   const std::size_t real = dispatcher.real_size();
-  const std::size_t align = static_cast<std::size_t>(dispatcher.options().samples_per_invocation) * lanes;
+  const std::int32_t run = detail::job_run(state->jobs, dispatcher.shape(tangents, lanes, 0, 0));
+  const std::size_t align = static_cast<std::size_t>(run) * lanes;
   std::size_t dispatched = 0;  // samples with the gaps
   std::size_t elements = 0;    // the next free element of the output
   for (detail::CurveJob& job : state->jobs) {
@@ -141,7 +142,11 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
   const std::size_t max_elements = std::numeric_limits<std::uint32_t>::max();
   const std::string what = "the batch's " + std::to_string(state->samples) + " samples (" +
                            std::to_string(dispatched) + " with the curves aligned to the shader's runs)";
-  detail::Dispatcher::check_samples(dispatched, dispatcher.max_dispatch_samples(), what);
+  const std::size_t most = std::min<std::size_t>(
+      dispatcher.max_dispatch_samples(),
+      static_cast<std::size_t>(dispatcher.context().info().max_workgroup_count_x) * dispatcher.options().workgroup_size *
+          static_cast<std::size_t>(run));  // with the run this plan takes
+  detail::Dispatcher::check_samples(dispatched, most, what);
   detail::Dispatcher::check_samples(elements, max_elements, "the batch's " + std::to_string(elements) + " values");
   state->placement.end = elements * real;
   const DeviceInfo& info = dispatcher.context().info();
@@ -155,8 +160,7 @@ BatchPlan Batch::plan(std::span<const CurveRequest> requests, Layout layout, boo
   const Context& context = dispatcher.context();
   state->curves = dispatcher.precision() == Precision::f64 ? upload_records<double>(context, state->jobs)
                                                            : upload_records<float>(context, state->jobs);
-  const std::size_t per_group =
-      static_cast<std::size_t>(dispatcher.options().workgroup_size) * dispatcher.options().samples_per_invocation;
+  const std::size_t per_group = static_cast<std::size_t>(dispatcher.options().workgroup_size) * run;
   state->group_curves = upload_group_curves(context, state->jobs, per_group, dispatched);
   state->batch = impl_.get();
   impl_->plans.push_back(state.get());

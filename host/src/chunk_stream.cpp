@@ -119,7 +119,7 @@ void ChunkStream::run(const CurveJob& job, std::span<const double> positions, co
   };
   // Every chunk runs the same pipeline: the constants are the whole job's.
   const DispatchShape shape =
-      dispatcher_->shape(false, dispatcher_->lanes(job.samples, job.curve->intervals), job.samples, 0);
+      dispatcher_->shape(false, dispatcher_->lanes(job.samples, job.curve->intervals, !job.explicit_positions), job.samples, 0);
   const Specialization constants = specialization({&job, 1}, shape);
   stats_->vec4_blocks = constants.vec4_blocks != 0;
   try {

@@ -17,6 +17,31 @@ std::int32_t walk_knots(bool explicit_positions, std::size_t samples, std::size_
   return explicit_positions || samples * 4 < intervals ? 1 : 32;
 }
 
+// The shader's RUN for a job on a CPU device. lavapipe (gallivm) stops every loop of an
+// invocation once the invocation has taken 65535 loop iterations in all, and writes the rest of
+// its samples wrong without a word. Its compiler unrolls the innermost loops over degrees; this
+// estimate counts the other loops' iterations per sample (measured on lavapipe: degree 11..13
+// with d = 3 pass 65535 after 390..450 random positions): the sample itself (components, basis
+// levels), the span steps (one after each search; on grids, by the knots a lane's next sample
+// lies past: at least 4 samples an interval 1, at least 1 2.5, fewer 8.5, a margin for irregular
+// knots in three classes, so that a curve's jobs share few pipelines), each step's loads
+// (coefficients, knots, widths, reciprocals) and the search. The run is the largest power of
+// two (1 .. `run`) that stays under half the limit. (A batch's curves are aligned to its runs: Batch::plan takes the
+// same run, from job_run.)
+std::int32_t bounded_run(std::int32_t run, std::int32_t walk, std::int32_t lanes, int degree, std::size_t dimension,
+                         bool tangents, std::size_t samples, std::size_t intervals) {
+  const double n = degree, d = static_cast<double>(dimension), both = tangents ? 2.0 : 1.0;
+  const double search = 2.0 * std::log2(static_cast<double>(intervals) + 1.0) + 4.0;
+  const double step = (n + 1.0) * d * both + 8.0 * n + 4.0;
+  const double sample = (d + n + 4.0) * both;
+  const double crossed = static_cast<double>(lanes) * static_cast<double>(intervals) / std::max<double>(1.0, samples);
+  const double steps = walk == 1 || crossed <= 0.25 ? 1.0 : (crossed <= 1.0 ? 2.5 : 8.5);
+  const double per_sample = sample + steps * step + (walk == 1 ? search : 0.0);
+  std::int32_t fitted = run;
+  while (fitted > 1 && static_cast<double>(fitted) * per_sample > 32767.0) fitted /= 2;
+  return fitted;
+}
+
 // The shader's WIDE_INDEX: 0 where every sample index fits in a uint below 0xffffffff (all bits
 // set being the shader's "none"), else 1.
 std::int32_t wide_index(std::size_t samples) { return samples > 0xffffffffu ? 1 : 0; }
@@ -188,29 +213,59 @@ void copy_positions(Precision precision, double origin, std::span<const double> 
   for (std::size_t i = 0; i < t.size(); ++i) out[i] = pair_of(t[i] - origin);
 }
 
-Specialization specialization(std::span<const CurveJob> jobs, const DispatchShape& shape) {
-  const DeviceCurve& first = *jobs.front().curve;
+namespace {
+
+// What specialization() and job_run() read of a dispatch's jobs.
+struct JobTotals {
   bool one_degree = true, one_dimension = true, one_mode = true, any_explicit = false, any_periodic = false;
   int max_degree = 1;
   std::size_t max_dimension = 1, samples = 0, intervals = 0;
-  const ShaderSpline& front = jobs.front().shader;
+};
+
+JobTotals totals_of(std::span<const CurveJob> jobs) {
+  JobTotals t;
+  const CurveJob& front = jobs.front();
   for (const CurveJob& job : jobs) {
-    one_degree = one_degree && job.shader.degree == front.degree;
-    one_dimension = one_dimension && job.curve->dimension == first.dimension;
-    one_mode = one_mode && job.mode == jobs.front().mode;
-    any_explicit = any_explicit || job.explicit_positions;
-    any_periodic = any_periodic || job.curve->domain.periodic;
-    max_degree = std::max(max_degree, job.shader.degree);
-    max_dimension = std::max(max_dimension, job.curve->dimension);
-    samples += job.samples;
-    intervals += job.curve->intervals;
+    t.one_degree = t.one_degree && job.shader.degree == front.shader.degree;
+    t.one_dimension = t.one_dimension && job.curve->dimension == front.curve->dimension;
+    t.one_mode = t.one_mode && job.mode == front.mode;
+    t.any_explicit = t.any_explicit || job.explicit_positions;
+    t.any_periodic = t.any_periodic || job.curve->domain.periodic;
+    t.max_degree = std::max(t.max_degree, job.shader.degree);
+    t.max_dimension = std::max(t.max_dimension, job.curve->dimension);
+    t.samples += job.samples;
+    t.intervals += job.curve->intervals;
   }
+  return t;
+}
+
+std::int32_t run_of(const JobTotals& t, const DispatchShape& shape) {
+  if (!shape.cpu_device) return shape.run;
+  return bounded_run(shape.run, walk_knots(t.any_explicit, t.samples, t.intervals), shape.lanes, t.max_degree,
+                     t.max_dimension, shape.tangents, t.samples, t.intervals);
+}
+
+}  // namespace
+
+std::int32_t job_run(std::span<const CurveJob> jobs, const DispatchShape& shape) {
+  return run_of(totals_of(jobs), shape);
+}
+
+Specialization specialization(std::span<const CurveJob> jobs, const DispatchShape& shape) {
+  const DeviceCurve& first = *jobs.front().curve;
+  const ShaderSpline& front = jobs.front().shader;
+  const JobTotals t = totals_of(jobs);
+  const auto [one_degree, one_dimension, one_mode, any_explicit, any_periodic, max_degree, max_dimension, samples,
+              intervals] = t;
+  DispatchShape fitted = shape;
+  fitted.run = run_of(t, shape);
+  const std::int32_t walk = walk_knots(any_explicit, samples, intervals);
   Specialization s;
   s.degree = one_degree ? front.degree : 0;
   s.dimension = one_dimension ? static_cast<std::int32_t>(first.dimension) : 0;
   s.derivative = front.order;
   s.workgroup = shape.workgroup;
-  s.run = shape.run;
+  s.run = fitted.run;
   s.max_degree = max_degree;
   s.max_dimension = static_cast<std::int32_t>(max_dimension);
   s.batch = shape.batch ? 1 : 0;
@@ -220,16 +275,21 @@ Specialization specialization(std::span<const CurveJob> jobs, const DispatchShap
   // Uniform grids, the dense jobs, get a pipeline per mode (lavapipe would run every mode's
   // code otherwise); explicit t reads the mode (a pipeline per mode would multiply pipelines).
   s.extrapolation = one_mode && !any_explicit ? static_cast<std::int32_t>(jobs.front().mode) : -1;
-  s.walk = walk_knots(any_explicit, samples, intervals);
+  s.walk = walk;
   s.wide_index = wide_index(shape.dispatch_samples);
   s.any_periodic = any_periodic ? 1 : 0;
-  s.vec4_blocks = jobs.size() == 1 && vec4_blocks(jobs.front(), shape) ? 1 : 0;
+  s.vec4_blocks = jobs.size() == 1 && vec4_blocks(jobs.front(), fitted) ? 1 : 0;
   return s;
 }
 
 std::int32_t interleaved_lanes(std::uint32_t subgroup_size, std::uint32_t workgroup_size, std::size_t samples,
-                               std::size_t intervals) {
-  const bool dense = samples >= static_cast<std::size_t>(subgroup_size) * intervals;
+                               std::size_t intervals, bool cpu_device, bool uniform_grid) {
+  // An interleaved lane steps LANES samples at a time, so it changes span every few samples
+  // where the grid is sparse; on a CPU device (lavapipe) every lane then runs the span step at
+  // almost every sample, taken or not, which costs more than the stores interleaving saves
+  // until about 8 samples a lane per interval (measured for uniform grids).
+  const std::size_t per_lane = cpu_device && uniform_grid ? 8 : 1;
+  const bool dense = samples >= per_lane * static_cast<std::size_t>(subgroup_size) * intervals;
   return dense && subgroup_size > 1 && workgroup_size % subgroup_size == 0 ? static_cast<std::int32_t>(subgroup_size)
                                                                            : 1;
 }

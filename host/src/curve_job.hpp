@@ -74,11 +74,15 @@ struct DispatchShape {
 };
 // The specialization constants for `jobs` (one, or a batch's) with `shape`.
 Specialization specialization(std::span<const CurveJob> jobs, const DispatchShape& shape);
+// Their RUN: shape.run, shortened on CPU devices where an invocation's loops would pass
+// lavapipe's limit of loop iterations (see curve_job.cpp).
+std::int32_t job_run(std::span<const CurveJob> jobs, const DispatchShape& shape);
 
 // The shader's LANES: invocations that interleave their runs (see shaders/evaluate.comp), the
 // device's subgroup size where it divides the workgroup and the job has at least that many
-// samples per knot interval; else 1. Sparser, a lane's every sample would lie in another span.
+// samples per knot interval (uniform grids on CPU devices: 8 times as many); else 1. Sparser,
+// a lane's every sample would lie in another span.
 std::int32_t interleaved_lanes(std::uint32_t subgroup_size, std::uint32_t workgroup_size, std::size_t samples,
-                               std::size_t intervals);
+                               std::size_t intervals, bool cpu_device, bool uniform_grid);
 
 }  // namespace bspline::vulkan::detail

@@ -73,8 +73,9 @@ void Dispatcher::check_samples(std::size_t samples, std::size_t limit, const std
   }
 }
 
-std::int32_t Dispatcher::lanes(std::size_t samples, std::size_t intervals) const {
-  return interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size, samples, intervals);
+std::int32_t Dispatcher::lanes(std::size_t samples, std::size_t intervals, bool uniform_grid) const {
+  return interleaved_lanes(context_->info().subgroup_size, options_.workgroup_size, samples, intervals,
+                           context_->info().type == VK_PHYSICAL_DEVICE_TYPE_CPU, uniform_grid);
 }
 
 DispatchShape Dispatcher::shape(bool tangents, std::int32_t lanes, std::size_t dispatch_samples,

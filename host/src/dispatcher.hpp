@@ -52,8 +52,9 @@ class Dispatcher {
   std::size_t max_dispatch_samples() const noexcept;
   // Throws Error(parameter) where `samples` (`what`: "12 samples", say) exceed `limit`.
   static void check_samples(std::size_t samples, std::size_t limit, const std::string& what);
-  // The shader's LANES for a dispatch of `samples` over curves of `intervals` in all.
-  std::int32_t lanes(std::size_t samples, std::size_t intervals) const;
+  // The shader's LANES for a dispatch of `samples` over curves of `intervals` in all (uniform_grid:
+  // no explicit positions).
+  std::int32_t lanes(std::size_t samples, std::size_t intervals, bool uniform_grid) const;
   // The shape of a dispatch with these settings (run, workgroup and device from the options).
   DispatchShape shape(bool tangents, std::int32_t lanes, std::size_t dispatch_samples,
                       std::size_t target_base) const;

@@ -133,7 +133,7 @@ Placement Evaluator::record(VkCommandBuffer command, const RecordTarget& target,
   job.placement.tangent_base = target.tangents ? (where.tangents - target.offset) / real : 0;
   const detail::Target bound = dispatcher.target(target.buffer, target.offset, where.end, job.shader.window);
   const detail::DispatchShape shape =
-      dispatcher.shape(target.tangents, dispatcher.lanes(count, impl_->curve().intervals), count, bound.target_base);
+      dispatcher.shape(target.tangents, dispatcher.lanes(count, impl_->curve().intervals, true), count, bound.target_base);
   const detail::Dispatch dispatch{.constants = specialization({&job, 1}, shape),
                                   .single = &job,
                                   .count = count,
