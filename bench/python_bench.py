@@ -47,10 +47,11 @@ def per_call(function, calls=200_000):
 
 def main():
     rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 3
-    rng = np.random.default_rng(1)
+    # The data of bench/scipy_bench.py and bench_core: the same m = 1e6 natural cubic.
     m = 1_000_000
-    x = np.cumsum(rng.uniform(0.1, 1.0, m + 1))
-    y = np.sin(x / 50.0) + 0.1 * rng.standard_normal(m + 1)
+    i = np.arange(m + 1, dtype=np.float64)
+    x = i + 0.5 * np.sin(i)
+    y = np.sin(x / 7) + 0.1 * np.cos(3 * x)
     xs = np.linspace(x[0], x[-1], 10_000_000)
     listed = bv.devices()
     print(f"machine: {cpu_model()}; Python {platform.python_version()}, numpy {np.__version__}, SciPy {scipy.__version__}")
