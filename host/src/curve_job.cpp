@@ -18,16 +18,14 @@ std::int32_t walk_knots(bool explicit_positions, std::size_t samples, std::size_
 }
 
 // The shader's RUN for a job on a CPU device. lavapipe (gallivm) stops every loop of an
-// invocation once the invocation has taken 65535 loop iterations in all, and writes the rest of
-// its samples wrong without a word. Its compiler unrolls the innermost loops over degrees; this
-// estimate counts the other loops' iterations per sample (measured on lavapipe: degree 11..13
-// with d = 3 pass 65535 after 390..450 random positions): the sample itself (components, basis
-// levels), the span steps (one after each search; on grids, by the knots a lane's next sample
-// lies past: at least 4 samples an interval 1, at least 1 2.5, fewer 8.5, a margin for irregular
-// knots in three classes, so that a curve's jobs share few pipelines), each step's loads
-// (coefficients, knots, widths, reciprocals) and the search. The run is the largest power of
-// two (1 .. `run`) that stays under half the limit. (A batch's curves are aligned to its runs: Batch::plan takes the
-// same run, from job_run.)
+// invocation once the invocation has taken 65535 loop iterations in all, and the rest of its
+// samples come out wrong without a word. Its compiler unrolls the innermost loops over degrees;
+// this estimate counts the other loops' iterations per sample: the sample itself (components,
+// basis levels), the span steps (one after each search; on grids, by the knots a lane's next
+// sample lies past, in three classes with a margin for irregular knots, so that a curve's jobs
+// share few pipelines), each step's loads (coefficients, knots, widths, reciprocals) and the
+// search. The run is the largest power of two (1 .. `run`) that stays under half the limit.
+// A batch's curves are aligned to its runs: Batch::plan takes the same run, from job_run().
 std::int32_t bounded_run(std::int32_t run, std::int32_t walk, std::int32_t lanes, int degree, std::size_t dimension,
                          bool tangents, std::size_t samples, std::size_t intervals) {
   const double n = degree, d = static_cast<double>(dimension), both = tangents ? 2.0 : 1.0;

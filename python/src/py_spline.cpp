@@ -181,9 +181,10 @@ std::unique_ptr<PySpline> antiderivative(const PySpline& self, int nu) {
 
 std::string in_scipy_names(std::string message) {
   // The core names the points (t_i, p_i), the seed's names; here they are x[i] and y[i].
-  for (std::size_t at = 0; (at = message.find('[', at)) != std::string::npos; ++at) {
-    const bool word = at == 1 || (at >= 2 && message[at - 2] == ' ');
-    if (at >= 1 && word && (message[at - 1] == 't' || message[at - 1] == 'p')) message[at - 1] = message[at - 1] == 't' ? 'x' : 'y';
+  for (std::size_t at = 1; (at = message.find('[', at)) != std::string::npos; ++at) {
+    char& name = message[at - 1];
+    const bool word = at == 1 || message[at - 2] == ' ';  // "t[3]", not "knots[3]"
+    if (word && (name == 't' || name == 'p')) name = name == 't' ? 'x' : 'y';
   }
   return message;
 }
