@@ -38,8 +38,9 @@ class PyBatch {
     return std::make_unique<PySpline>(s, shapes_[i], 0, std::move(extrapolate));
   }
 
-  py::list sample(py::handle counts, py::handle a, py::handle b, int nu, const std::string& device,
+  py::list sample(py::handle counts, py::handle a, py::handle b, py::handle order, const std::string& device,
                   py::handle precision, py::handle extrapolate) {
+    const int nu = order_of(order, "nu");
     const std::vector<vulkan::CurveRequest> requests = requests_of(counts, a, b);
     const std::optional<Extrapolation> mode =
         extrapolate.is_none() ? std::nullopt : std::optional(extrapolation_of(extrapolate));

@@ -26,9 +26,18 @@ std::size_t count_of(py::handle count, const std::string& name) {
     PyErr_Clear();
     value_error(name + ": expected an integer, got " + std::string(py::repr(count)));
   }
-  const auto value = py::reinterpret_steal<py::int_>(index).cast<long long>();
-  if (value < 0) value_error(name + ": must be >= 0, got " + std::to_string(value));
+  int overflow = 0;
+  const long long value = PyLong_AsLongLongAndOverflow(index, &overflow);
+  Py_DECREF(index);
+  if (overflow < 0 || (overflow == 0 && value < 0)) value_error(name + ": must be >= 0, got " + std::string(py::repr(count)));
+  if (overflow > 0) value_error(name + ": " + std::string(py::repr(count)) + " is too large");
   return static_cast<std::size_t>(value);
+}
+
+int order_of(py::handle nu, const std::string& name) {
+  const std::size_t order = count_of(nu, name);
+  if (order > 1000) value_error(name + ": " + std::to_string(order) + " is not a derivative order of a spline");
+  return static_cast<int>(order);
 }
 
 double end_of(py::handle value, double fallback, const std::string& name) {
@@ -82,11 +91,12 @@ void sample_on_device(PySpline& self, const Placement& where, std::size_t count,
 
 }  // namespace
 
-py::array sample_spline(PySpline& self, py::handle count_value, py::handle a_value, py::handle b_value, int nu,
-                        const std::string& device, py::handle precision_value, py::handle out_value,
+py::array sample_spline(PySpline& self, py::handle count_value, py::handle a_value, py::handle b_value,
+                        py::handle order, const std::string& device, py::handle precision_value, py::handle out_value,
                         py::handle extrapolate) {
   const Spline& spline = self.spline();
   const std::size_t count = count_of(count_value, "count");
+  const int nu = order_of(order, "nu");
   const double a = end_of(a_value, spline.domain_begin(), "a");
   const double b = end_of(b_value, spline.domain_end(), "b");
   std::optional<vulkan::Precision> precision = parse_precision(precision_value);

@@ -33,6 +33,9 @@ Placement place(const std::string& device, std::optional<vulkan::Precision> requ
 
 // The sample count of a request: an integer >= 0, else ValueError naming `name`.
 std::size_t count_of(py::handle count, const std::string& name);
+// A derivative order nu: an integer >= 0 (orders above the degree are the zero spline's, as
+// SciPy's), else ValueError naming `name`.
+int order_of(py::handle nu, const std::string& name);
 // A grid end: None (`fallback`) or a finite number, else ValueError naming `name`.
 double end_of(py::handle value, double fallback, const std::string& name);
 
@@ -42,7 +45,7 @@ void sample_on_cpu(const Spline& spline, std::size_t count, double a, double b, 
                    void* data, bool single);
 
 // BSpline.sample (see py_spline.cpp's docstring).
-py::array sample_spline(PySpline& self, py::handle count, py::handle a, py::handle b, int nu, const std::string& device,
+py::array sample_spline(PySpline& self, py::handle count, py::handle a, py::handle b, py::handle nu, const std::string& device,
                         py::handle precision, py::handle out, py::handle extrapolate);
 
 }  // namespace bspline::python

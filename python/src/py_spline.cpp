@@ -80,7 +80,8 @@ py::array move_sample_axes(py::array values, py::ssize_t sample_dims, int axis) 
 
 constexpr std::size_t release_gil_above = 1024;  // values: below, releasing costs more than it frees
 
-py::array call(const PySpline& self, py::handle x, int nu, py::handle extrapolate) {
+py::array call(const PySpline& self, py::handle x, py::handle order, py::handle extrapolate) {
+  const int nu = order_of(order, "nu");
   const Doubles t = as_doubles(x, "x");
   const std::vector<py::ssize_t> leading(t.shape(), t.shape() + t.ndim());
   py::array values = new_values(leading, self.shape());
@@ -108,7 +109,8 @@ std::unique_ptr<PySpline> derived(const PySpline& self, Spline spline, py::objec
   return std::make_unique<PySpline>(std::move(spline), self.shape(), self.axis(), std::move(extrapolate));
 }
 
-std::unique_ptr<PySpline> derivative(const PySpline& self, int nu) {
+std::unique_ptr<PySpline> derivative(const PySpline& self, py::handle order) {
+  const int nu = order_of(order, "nu");
   Spline d = [&] {
     const py::gil_scoped_release unlocked;
     return self.spline().derivative(nu);
@@ -166,7 +168,8 @@ py::object roots(const PySpline& self, double value) {
   return result;
 }
 
-std::unique_ptr<PySpline> antiderivative(const PySpline& self, int nu) {
+std::unique_ptr<PySpline> antiderivative(const PySpline& self, py::handle order) {
+  const int nu = order_of(order, "nu");
   Spline integral = [&] {
     const py::gil_scoped_release unlocked;
     return self.spline().antiderivative(nu);
