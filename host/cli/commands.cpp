@@ -85,16 +85,9 @@ struct DeviceChoice {
 };
 
 DeviceChoice open_device(const std::string& device) {
-  if (device == "cpu") return {};
-  vulkan::ContextOptions context_options;
-  context_options.device = device.starts_with("gpu:") ? device.substr(4) : "auto";
-  try {
-    return {std::optional<vulkan::Context>(std::in_place, context_options), {}};
-  } catch (const vulkan::VulkanError& e) {
-    const bool absent = e.failure() == vulkan::Failure::no_loader || e.failure() == vulkan::Failure::no_device;
-    if (device != "auto" || !absent) throw;
-    return {std::nullopt, e.what()};
-  }
+  std::string note;
+  std::optional<vulkan::Context> context = vulkan::open_named_device(device, &note);
+  return {std::move(context), std::move(note)};
 }
 
 // Opens the device on a second thread while the caller loads and fits the points: creating a

@@ -1,5 +1,6 @@
 #include "bspline/vulkan/context.hpp"
 
+#include "bspline/error.hpp"
 #include "pipeline_store.hpp"
 
 #include <dlfcn.h>
@@ -347,6 +348,24 @@ std::uint32_t Context::memory_type(std::uint32_t allowed, VkMemoryPropertyFlags 
     }
   }
   throw VulkanError(Failure::unsupported, "Vulkan device '" + info_.name + "' has no suitable memory type");
+}
+
+std::optional<Context> open_named_device(const std::string& name, std::string* absent) {
+  if (name == "cpu") return std::nullopt;
+  const bool indexed = name.starts_with("gpu:") && name.size() > 4;
+  if (name != "auto" && name != "gpu" && !indexed) {
+    throw Error(ErrorKind::parameter, "device '" + name + "': expected 'auto', 'cpu', 'gpu' or 'gpu:N'");
+  }
+  ContextOptions options;
+  options.device = indexed ? name.substr(4) : "auto";
+  try {
+    return std::optional<Context>(std::in_place, options);
+  } catch (const VulkanError& e) {
+    const bool none = e.failure() == Failure::no_loader || e.failure() == Failure::no_device;
+    if (name != "auto" || !none) throw;
+    if (absent) *absent = e.what();
+    return std::nullopt;
+  }
 }
 
 }  // namespace bspline::vulkan

@@ -8,25 +8,18 @@ namespace bspline::python {
 
 std::shared_ptr<Device> DeviceCache::open(const std::string& device) {
   if (device == "cpu") return nullptr;
-  const bool indexed = device.starts_with("gpu:") && device.size() > 4;
-  if (device != "auto" && device != "gpu" && !indexed) {
-    value_error("device " + std::string(py::repr(py::str(device))) + ": expected 'auto', 'cpu', 'gpu' or 'gpu:N'");
-  }
   const std::scoped_lock lock(mutex_);
   if (const auto it = opened_.find(device); it != opened_.end()) return it->second;
   if (absent_.contains(device)) return nullptr;
-  vulkan::ContextOptions options;
-  options.device = indexed ? device.substr(4) : "auto";
-  try {
-    auto opened = std::make_shared<Device>(options);
-    opened_.emplace(device, opened);
-    return opened;
-  } catch (const vulkan::VulkanError& e) {
-    const bool none = e.failure() == vulkan::Failure::no_loader || e.failure() == vulkan::Failure::no_device;
-    if (device != "auto" || !none) throw;
-    absent_.emplace(device, e.what());
+  std::string absent;
+  std::optional<vulkan::Context> context = vulkan::open_named_device(device, &absent);
+  if (!context) {
+    absent_.emplace(device, absent);
     return nullptr;
   }
+  auto opened = std::make_shared<Device>(std::move(*context));
+  opened_.emplace(device, opened);
+  return opened;
 }
 
 DeviceCache& device_cache() {

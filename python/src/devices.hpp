@@ -10,6 +10,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "bspline/vulkan/context.hpp"
 #include "bspline/vulkan/evaluator.hpp"
@@ -21,7 +22,7 @@ namespace py = pybind11;
 // One opened device. Its queue is shared by every evaluator made on it: whoever submits holds
 // `queue` (Vulkan's rule for VkQueue), which also serializes use of those evaluators.
 struct Device {
-  explicit Device(const vulkan::ContextOptions& options) : context(options) {}
+  explicit Device(vulkan::Context&& opened) : context(std::move(opened)) {}
   vulkan::Context context;
   std::mutex queue;
 };
@@ -29,9 +30,8 @@ struct Device {
 // The devices opened so far, by the name they were asked for.
 class DeviceCache {
  public:
-  // The device for `device`, opened on first use; nullptr for "cpu", and for "auto" where there
-  // is no Vulkan loader or no device. Throws ValueError for a malformed name and VulkanError
-  // where "gpu" / "gpu:N" cannot be opened.
+  // The device for `device`, opened on first use by vulkan::open_named_device; nullptr for
+  // "cpu", and for "auto" where there is none. Throws what open_named_device throws.
   std::shared_ptr<Device> open(const std::string& device);
 
  private:

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -158,5 +159,12 @@ class Context {
   VkPhysicalDeviceMemoryProperties memory_{};
   DeviceInfo info_;
 };
+
+// The device a user names, as the CLI's --device and the Python module's device= read it:
+// "cpu" gives none; "auto" the device ContextOptions' "auto" picks, or none where there is no
+// loader or no device (the reason in *absent); "gpu" that device or its error; "gpu:N" device N.
+// Throws bspline::Error(parameter) for any other name, and VulkanError where "gpu" or "gpu:N"
+// (or "auto", for a failure other than an absent device) cannot be opened.
+std::optional<Context> open_named_device(const std::string& name, std::string* absent = nullptr);
 
 }  // namespace bspline::vulkan
