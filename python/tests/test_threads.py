@@ -27,28 +27,28 @@ def in_threads(work, count=4):
     return results
 
 
+def agree_in_threads(work):
+    """work() (a list of arrays) in four threads at once, each equal to a run of its own."""
+    want = work()
+    for result in in_threads(lambda i: work()):
+        for got, expected in zip(result, want, strict=True):
+            np.testing.assert_array_equal(got, expected)
+
+
 def test_calls_from_several_threads_agree():
     x, y = smooth_points(10000, d=2)
     s = bv.make_interp_spline(x, y)
     xs = np.linspace(x[0], x[-1], 300000)
-    want = [s(xs, nu) for nu in range(3)]
-    for result in in_threads(lambda i: [s(xs, nu) for nu in range(3)]):
-        for got, expected in zip(result, want):
-            np.testing.assert_array_equal(got, expected)
+    agree_in_threads(lambda: [s(xs, nu) for nu in range(3)])
 
 
 @pytest.mark.parametrize("device", ["cpu", pytest.param("gpu", marks=requires_vulkan)])
 def test_samples_from_several_threads_agree(device):
     x, y = smooth_points(2000)
     s = bv.make_interp_spline(x, y)
-    want = s.sample(200000, device=device, precision="f64")
-    for got in in_threads(lambda i: s.sample(200000, device=device, precision="f64")):
-        np.testing.assert_array_equal(got, want)
+    agree_in_threads(lambda: [s.sample(200000, device=device, precision="f64")])
     batch = bv.make_interp_splines([x, x[:100]], [y, y[:100]])
-    expected = batch.sample(5000, device=device)
-    for got in in_threads(lambda i: batch.sample(5000, device=device)):
-        for g, e in zip(got, expected):
-            np.testing.assert_array_equal(g, e)
+    agree_in_threads(lambda: batch.sample(5000, device=device))
 
 
 @pytest.mark.parametrize("device", ["cpu", pytest.param("gpu", marks=requires_vulkan)])
