@@ -1,6 +1,8 @@
-// Benchmarks of the CPU path, single thread, printing figures (never a timed test):
-//   fit      m = 1e6 natural cubic, non-uniform t
-//   sorted   1e7 sorted samples of that spline
+// Benchmarks of the CPU path, single thread unless stated, printing figures (never a timed test):
+//   fit      m = 1e6 natural cubic, non-uniform t, beside the Thomas algorithm's natural cubic
+//            (bench/limits.hpp); degrees 1, 5, 7 and the periodic cubic
+//   sorted   1e7 sorted samples of that spline, beside a loop that only stores 1e7 doubles;
+//            d = 3, degree 5, and on every hardware thread
 //   random   1e6 samples in random order
 //   memory   peak RSS of fitting m = 1e7 scalar points (run in a child process)
 // The data is the same as bench/scipy_bench.py makes: t_i = i + 0.5 sin(i), p_i = sin(t_i / 7)
@@ -20,7 +22,10 @@
 #include <vector>
 
 #include "args.hpp"
+#include "bspline/grid.hpp"
 #include "bspline/interpolate.hpp"
+#include "bspline/parallel.hpp"
+#include "limits.hpp"
 
 namespace {
 
@@ -66,6 +71,64 @@ double peak_fit_memory_gib(std::size_t count) {
   return static_cast<double>(usage.ru_maxrss) / (1024.0 * 1024.0);  // ru_maxrss is in KiB
 }
 
+// Fits of m + 1 points against the Thomas algorithm's natural cubic on the same points.
+double bench_fits(const Data& data) {
+  const bspline::Points points{data.t, data.p, 1};
+  std::vector<double> second;
+  const double thomas = best_time(5, [&] { second = bench::thomas_natural_cubic(data.t, data.p); });
+  bspline::Spline spline = bspline::interpolate(points, 3, bspline::Boundary::natural());
+  const double fit = best_time(5, [&] { spline = bspline::interpolate(points, 3, bspline::Boundary::natural()); });
+  std::printf("thomas         %10.4f s  (natural cubic, second derivatives by the Thomas algorithm)  checksum %.17g\n",
+              thomas, second[second.size() / 3]);
+  std::printf("fit            %10.4f s  (%.2fx Thomas)\n", fit, fit / thomas);
+  Data periodic = data;
+  periodic.p.back() = periodic.p.front();
+  const bspline::Points closed{periodic.t, periodic.p, 1};
+  const auto time_fit = [&](const bspline::Points& on, int degree, const bspline::Boundary& boundary) {
+    return best_time(3, [&] { spline = bspline::interpolate(on, degree, boundary); });
+  };
+  const double linear = time_fit(points, 1, bspline::Boundary::natural());
+  const double quintic = time_fit(points, 5, bspline::Boundary::natural());
+  const double septic = time_fit(points, 7, bspline::Boundary::natural());
+  const double cyclic = time_fit(closed, 3, bspline::Boundary::periodic());
+  std::printf("fits           degree 1 %.4f s (%.2fx Thomas)   degree 5 %.4f s (%.2fx)   degree 7 %.4f s (%.2fx)   "
+              "periodic cubic %.4f s (%.2fx)\n",
+              linear, linear / thomas, quintic, quintic / thomas, septic, septic / thomas, cyclic, cyclic / thomas);
+  return fit;
+}
+
+// Sorted evaluation against the write bound, 3D and quintic beside it, and all threads.
+void bench_sorted(const Data& data, const bspline::Spline& spline, std::size_t count) {
+  const double a = data.t.front();
+  const double b = data.t.back();
+  std::vector<double> x(count);
+  bspline::grid_positions(0, count, a, b, x);
+  std::vector<double> y(3 * count);
+  const std::span<double> scalar(y.data(), count);
+  const double bound = best_time(5, [&] { bench::store_doubles(scalar, a); });
+  const double sorted = best_time(3, [&] { spline.evaluate(x, scalar, 0, {}, 1); });
+  std::printf("write bound    %10.4f s  %8.1f Mdoubles/s  (one core storing %zu doubles)\n", bound, count / bound / 1e6,
+              count);
+  std::printf("sorted eval    %10.4f s  %8.1f Msamples/s  (%zu samples, %.0f%% of the write bound; vectors: %s)\n",
+              sorted, count / sorted / 1e6, count, 100 * bound / sorted, std::string(bspline::vector_variant()).c_str());
+  std::vector<double> p3(3 * data.p.size());
+  for (std::size_t i = 0; i < data.p.size(); ++i) {
+    for (std::size_t k = 0; k < 3; ++k) p3[3 * i + k] = data.p[i] * static_cast<double>(k + 1) + static_cast<double>(k);
+  }
+  const bspline::Spline space = bspline::interpolate({data.t, p3, 3}, 3, bspline::Boundary::natural());
+  const bspline::Spline quintic = bspline::interpolate({data.t, data.p, 1}, 5, bspline::Boundary::natural());
+  const double spatial = best_time(3, [&] { space.evaluate(x, y, 0, {}, 1); });
+  const double fifth = best_time(3, [&] { quintic.evaluate(x, scalar, 0, {}, 1); });
+  std::printf("sorted others  d = 3 cubic %.4f s (%.0f%% of 3x the write bound)   degree 5 %.4f s (%.0f%% of the bound)\n",
+              spatial, 300 * bound / spatial, fifth, 100 * bound / fifth);
+  const unsigned threads = bspline::resolve_threads(0);
+  std::vector<double> check(count);
+  const double all = best_time(3, [&] { spline.evaluate(x, check, 0, {}, 0); });
+  spline.evaluate(x, scalar, 0, {}, 1);
+  std::printf("sorted threads %10.4f s  %8.1f Msamples/s  (%u threads: %.2fx one; %s)\n", all, count / all / 1e6,
+              threads, sorted / all, std::equal(check.begin(), check.end(), scalar.begin()) ? "same bits" : "DIFFERENT BITS");
+}
+
 int run(int argc, char** argv) {
   const char* program = "bench_core";
   const char* usage = "bench_core [m = 1e6] [--no-memory]";
@@ -80,34 +143,23 @@ int run(int argc, char** argv) {
       bench::usage_error(program, std::string("unexpected argument '") + argv[i] + "'", usage);
     }
   }
-  const std::size_t sorted_count = 10 * m;
   const Data data = make_data(m + 1);
   const bspline::Points points{data.t, data.p, 1};
+  std::printf("bspline core, single thread unless a line says otherwise, m = %zu natural cubic\n", m);
+  const double fit = bench_fits(data);
+  const bspline::Spline spline = bspline::interpolate(points, 3, bspline::Boundary::natural());
+  bench_sorted(data, spline, 10 * m);
 
-  bspline::Spline spline = bspline::interpolate(points, 3, bspline::Boundary::natural());
-  const double fit = best_time(5, [&] { spline = bspline::interpolate(points, 3, bspline::Boundary::natural()); });
-
-  std::vector<double> x(sorted_count);
   const double a = data.t.front();
   const double b = data.t.back();
-  const double step = (b - a) / static_cast<double>(sorted_count - 1);
-  for (std::size_t i = 0; i < sorted_count; ++i) x[i] = static_cast<double>(i) * step + a;
-  std::vector<double> y(sorted_count);
-  const double sorted = best_time(3, [&] { spline.evaluate(x, y); });
-
   std::vector<double> shuffled(m);
   std::mt19937_64 random(1);
   std::uniform_real_distribution<double> where(a, b);
   for (double& v : shuffled) v = where(random);
   std::vector<double> z(m);
-  const double unsorted = best_time(3, [&] { spline.evaluate(shuffled, z); });
-
-  std::printf("bspline core, single thread, m = %zu natural cubic\n", m);
-  std::printf("fit            %10.4f s\n", fit);
-  std::printf("sorted eval    %10.4f s  %8.1f Msamples/s  (%zu samples)\n", sorted, sorted_count / sorted / 1e6,
-              sorted_count);
+  const double unsorted = best_time(3, [&] { spline.evaluate(shuffled, z, 0, {}, 1); });
   std::printf("random eval    %10.4f s  %8.1f Msamples/s  (%zu samples)\n", unsorted, m / unsorted / 1e6, m);
-  std::printf("checksum       %.17g %.17g\n", y[sorted_count / 3], z[m / 2]);
+  std::printf("checksum       %.17g %.17g\n", spline.evaluate(b / 3)[0], z[m / 2]);
 
   // Calculus on the same spline: not-a-knot's fit beside natural's (target: within 10%), the
   // integral over the domain and the roots of f (targets: each at most the fit's time).

@@ -15,7 +15,8 @@ add_library(bspline_core
   src/reciprocal_table.cpp
   src/spline.cpp
   src/validate_points.cpp
-  src/memory.cpp)
+  src/memory.cpp
+  src/parallel.cpp)
 add_library(bspline::core ALIAS bspline_core)
 set_target_properties(bspline_core PROPERTIES EXPORT_NAME core OUTPUT_NAME bspline_core)
 target_include_directories(bspline_core PUBLIC

@@ -24,7 +24,8 @@ add_executable(bspline_tests
   test_plot.cpp
   test_limits.cpp
   test_long_runs.cpp
-  test_resources.cpp)
+  test_resources.cpp
+  test_parallel.cpp)
 target_link_libraries(bspline_tests PRIVATE bspline::core bspline::vulkan bspline_vulkan_testing bspline_cli_lib GTest::gtest_main bspline_warnings)
 target_compile_definitions(bspline_tests PRIVATE BSPLINE_EXE="$<TARGET_FILE:bspline>"
   BSPLINE_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "bspline/vulkan/context.hpp"
 #include "cli_runner.hpp"
@@ -262,6 +264,57 @@ TEST_F(Cli, AutoFallsBackToTheCpuWithANote) {
   EXPECT_NE(fallback.err.find("bspline: note: no Vulkan device"), std::string::npos) << fallback.err;
   EXPECT_NE(fallback.err.find("evaluating on the CPU"), std::string::npos) << fallback.err;
   EXPECT_EQ(std::count(fallback.err.begin(), fallback.err.end(), '\n'), 1);
+}
+
+// "auto" runs a job on the CPU path where the only device is a CPU device (lavapipe), unless
+// the job asks for float32 arithmetic: float64 output then equals --device cpu's, float32
+// equals the device's.
+TEST_F(Cli, AutoPrefersTheCpuPathToACpuDevice) {
+  bspline::vulkan::DeviceInfo info;
+  info.type = VK_PHYSICAL_DEVICE_TYPE_CPU;
+  EXPECT_TRUE(bspline::vulkan::auto_prefers_cpu(info, false));
+  EXPECT_FALSE(bspline::vulkan::auto_prefers_cpu(info, true));
+  for (const VkPhysicalDeviceType gpu : {VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU, VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU,
+                                         VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU}) {
+    info.type = gpu;
+    EXPECT_FALSE(bspline::vulkan::auto_prefers_cpu(info, false));
+  }
+  const std::vector<bspline::vulkan::DeviceInfo> devices = bspline::vulkan::Context::list_devices();
+  if (devices.empty() || std::any_of(devices.begin(), devices.end(), [](const auto& d) {
+        return d.type != VK_PHYSICAL_DEVICE_TYPE_CPU;
+      })) {
+    GTEST_SKIP() << "this machine has a Vulkan device that is not a CPU device";
+  }
+  const std::string job = "sample seed.csv --count 2001 --range -1:13 --derivative 1";
+  const Result picked = run(job);
+  ASSERT_EQ(picked.code, 0) << picked.err;
+  EXPECT_EQ(picked.err, "");
+  EXPECT_EQ(picked.out, run(job + " --device cpu").out);
+  const Result single = run(job + " --precision f32");
+  ASSERT_EQ(single.code, 0) << single.err;
+  EXPECT_EQ(single.out, run(job + " --device gpu --precision f32").out);
+  EXPECT_NE(single.out, picked.out);  // float32 arithmetic, not the CPU's float64
+}
+
+// --threads N: any N gives the bits of one thread, for grids and --at positions; N must be a
+// whole number from 1.
+TEST_F(Cli, ThreadsGiveTheSameBits) {
+  std::string at;
+  for (int i = 0; i < 100000; ++i) at += std::to_string(13.0 * ((i * 7919) % 100000) / 100000.0 - 0.5) + "\n";
+  write("at.txt", at);
+  for (const std::string job : {"--count 300001 --range -1:13 --derivative 2", "--at at.txt"}) {
+    ASSERT_EQ(run("sample seed.csv " + job + " --device cpu --threads 1 -o one.f64").code, 0);
+    for (const std::string threads : {"", " --threads 2", " --threads 3", " --threads 1e1"}) {
+      const Result r = run("sample seed.csv " + job + " --device cpu" + threads + " -o many.f64");
+      ASSERT_EQ(r.code, 0) << r.err;
+      EXPECT_EQ(read("many.f64"), read("one.f64")) << job << threads;
+    }
+  }
+  for (const char* bad : {"0", "-2", "1.5", "two", "5000"}) {
+    expect_failure(std::string("sample seed.csv --count 5 --device cpu --threads ") + bad + " -o bad.csv", 2,
+                   std::string("--threads ") + bad + ": expected a whole number of threads from 1 to 4096");
+  }
+  expect_no_files_but({"seed.csv", "at.txt", "one.f64", "many.f64"});
 }
 
 TEST_F(Cli, GpuWithoutADeviceIsAnError) {

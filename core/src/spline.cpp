@@ -11,7 +11,9 @@
 #include "array_scan.hpp"
 #include "bspline/basis.hpp"
 #include "bspline/error.hpp"
+#include "bspline/grid.hpp"
 #include "bspline/knots.hpp"
+#include "bspline/parallel.hpp"
 #include "bspline/span.hpp"
 #include "vector_clones.hpp"
 
@@ -265,18 +267,56 @@ void Spline::validate() const {
   }
 }
 
-void Spline::evaluate(std::span<const double> t, std::span<double> out, int order,
-                      std::optional<Extrapolation> mode) const {
+namespace {
+
+constexpr std::size_t thread_grain = std::size_t{1} << 15;  // samples: a piece's start-up is negligible
+
+}  // namespace
+
+void Spline::evaluate(std::span<const double> t, std::span<double> out, int order, std::optional<Extrapolation> mode,
+                      unsigned threads) const {
   if (out.size() != t.size() * dimension_) {
     throw Error(ErrorKind::parameter, "output holds " + std::to_string(out.size()) + " values, " +
                                           std::to_string(t.size() * dimension_) + " needed");
   }
   const Extrapolation how = check_sampling(sampling_domain(), order, mode, t);
-  const double a = domain_begin();
-  const double b = domain_end();
   const std::size_t d = dimension_;
-  const EvaluationJob job{knots_, coefficients_.data(), d, degree_, order, how, a, b, periodic(), intervals()};
-  with_fixed_degree(degree_, [&]<int Degree>() { evaluate_samples<Degree>(job, t, out); });
+  const EvaluationJob job{knots_,       coefficients_.data(), d, degree_, order, how, domain_begin(), domain_end(),
+                          periodic(), intervals()};
+  with_fixed_degree(degree_, [&]<int Degree>() {
+    parallel_for(t.size(), thread_grain, threads, [&](std::size_t begin, std::size_t end) {
+      evaluate_samples<Degree>(job, t.subspan(begin, end - begin), out.subspan(begin * d, (end - begin) * d));
+    });
+  });
+}
+
+void Spline::evaluate_grid(std::size_t total, double a, double b, std::size_t first, std::span<double> out, int order,
+                           std::optional<Extrapolation> mode, unsigned threads) const {
+  const std::size_t d = dimension_;
+  const std::size_t rows = out.size() / d;
+  if (rows * d != out.size() || first > total || rows > total - first) {
+    throw Error(ErrorKind::parameter, "output holds " + std::to_string(out.size()) + " values: not whole rows of " +
+                                          std::to_string(d) + " for samples " + std::to_string(first) + ".. of a grid of " +
+                                          std::to_string(total));
+  }
+  if (!std::isfinite(a) || !std::isfinite(b)) {
+    throw Error(ErrorKind::parameter, "grid [" + format_number(a) + ", " + format_number(b) + "] is not finite");
+  }
+  const double ends[2] = {a, b};
+  const Extrapolation how = check_sampling(sampling_domain(), order, mode, ends);
+  const EvaluationJob job{knots_,       coefficients_.data(), d, degree_, order, how, domain_begin(), domain_end(),
+                          periodic(), intervals()};
+  with_fixed_degree(degree_, [&]<int Degree>() {
+    parallel_for(rows, thread_grain, threads, [&](std::size_t begin, std::size_t end) {
+      constexpr std::size_t block = 2048;  // positions made at a time: they stay in the L1 cache
+      std::array<double, block> t;
+      for (std::size_t i = begin; i < end; i += block) {
+        const std::span<double> at(t.data(), std::min(block, end - i));
+        grid_positions(first + i, total, a, b, at);
+        evaluate_samples<Degree>(job, at, out.subspan(i * d, at.size() * d));
+      }
+    });
+  });
 }
 
 std::vector<double> Spline::evaluate(double t, int order, std::optional<Extrapolation> mode) const {

@@ -27,7 +27,9 @@
 namespace bspline::cli {
 namespace {
 
-constexpr std::size_t chunk_samples = 1 << 16;
+// Samples the CPU path evaluates (on all its threads) before writing them: large enough that
+// starting the threads is negligible, small enough to stay in the last-level cache's reach.
+constexpr std::size_t chunk_samples = 1 << 18;
 
 Error usage(const std::string& message) { return Error(ErrorKind::parameter, message); }
 
@@ -52,6 +54,15 @@ std::size_t parse_count(const std::string& text) {
     throw usage("--count " + text + ": expected a whole number of samples >= 1");
   }
   return static_cast<std::size_t>(value);
+}
+
+// --threads N: a whole number >= 1 (the CPU path's threads).
+unsigned parse_threads(const std::string& text) {
+  double value = 0.0;
+  if (!parse_double(text, value) || !(value >= 1) || value != std::floor(value) || value > 4096) {
+    throw usage("--threads " + text + ": expected a whole number of threads from 1 to 4096");
+  }
+  return static_cast<unsigned>(value);
 }
 
 
@@ -209,6 +220,7 @@ void run_sample(const SampleOptions& options) {
   const std::size_t count = options.count ? parse_count(*options.count) : 0;
   std::optional<std::pair<double, double>> range;
   if (options.range) range.emplace(parse_range(*options.range));
+  const unsigned threads = options.threads ? parse_threads(*options.threads) : 0;
 
   DeviceOpening opening(options.device);
   const Spline fitted = load_spline(options.source);
@@ -243,6 +255,9 @@ void run_sample(const SampleOptions& options) {
 
   // Where to evaluate, settled before the output file exists.
   std::optional<vulkan::Context> device = opening.get();
+  if (device && options.device == "auto" && vulkan::auto_prefers_cpu(device->info(), options.precision == "f32")) {
+    device.reset();  // lavapipe alone: the CPU path is the faster (README, "Choosing a device")
+  }
   const vulkan::Precision precision =
       options.precision == "f32" || (device && !options.precision && !device->info().float64) ? vulkan::Precision::f32
                                                                                               : vulkan::Precision::f64;
@@ -268,8 +283,9 @@ void run_sample(const SampleOptions& options) {
     }
   };
   const std::size_t chunk = std::min(total, evaluator ? evaluator->chunk_samples() : chunk_samples);
-  // The device computes its own positions: the host works them out only for formats that hold them.
-  std::vector<double> t(!evaluator || writer.writes_positions() ? chunk : 0);
+  // The device and evaluate_grid compute their own positions: the host works them out only for
+  // formats that hold them.
+  std::vector<double> t(writer.writes_positions() ? chunk : 0);
   if (evaluator) {
     auto evaluate = [&](const auto& sink) {
       if (options.at) {
@@ -288,13 +304,20 @@ void run_sample(const SampleOptions& options) {
       }));
     }
   } else {
-    std::vector<double> values(t.size() * spline.dimension());
-    for (std::size_t first = 0; first < total; first += chunk_samples) {
-      const std::span<double> chunk_t(t.data(), std::min(chunk_samples, total - first));
-      positions_of(first, chunk_t);
-      const std::span<double> chunk_values(values.data(), chunk_t.size() * spline.dimension());
-      spline.evaluate(chunk_t, chunk_values, options.derivative, how);
-      writer.write(chunk_t, chunk_values);
+    std::vector<double> values(chunk * spline.dimension());
+    for (std::size_t first = 0; first < total; first += chunk) {
+      const std::size_t rows = std::min(chunk, total - first);
+      const std::span<double> chunk_values(values.data(), rows * spline.dimension());
+      if (options.at) {
+        const auto at = std::span<const double>(positions).subspan(first, rows);
+        spline.evaluate(at, chunk_values, options.derivative, how, threads);
+        writer.write(at, chunk_values);
+      } else {
+        const std::span<double> chunk_t(t.data(), t.empty() ? 0 : rows);
+        positions_of(first, chunk_t);  // for the formats that hold them
+        spline.evaluate_grid(total, a, b, first, chunk_values, options.derivative, how, threads);
+        writer.write(chunk_t, chunk_values);
+      }
     }
   }
   file.commit();

@@ -29,6 +29,7 @@ struct SampleOptions {
   std::optional<std::string> extrapolate;
   std::string device = "auto";           // auto | cpu | gpu | gpu:N
   std::optional<std::string> precision;  // f32 | f64 (default: f64 where the device has it)
+  std::optional<std::string> threads;    // --threads N >= 1 for the CPU path (default: all)
   std::string output;                    // "" or "-" = stdout (CSV)
 };
 

@@ -73,6 +73,8 @@ int main(int argc, char** argv) {
                      "cpu | gpu | gpu:N (see bspline devices)");
   sample->add_option("--precision", sample_options.precision,
                      "Vulkan arithmetic: f32 | f64 (default: f64 where the device has shaderFloat64)");
+  sample->add_option("--threads", sample_options.threads,
+                     "threads of the CPU path, N >= 1 (default: one per hardware thread); the same bits for any N");
   sample->add_option("-o,--output", sample_options.output, "output .csv | .f32 | .f64 | .npy (default: CSV on stdout)");
 
   PlotOptions plot_options;

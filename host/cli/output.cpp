@@ -200,10 +200,9 @@ void SampleWriter::write(std::span<const double> t, std::span<const double> valu
       }
       break;
     }
-    case SampleFormat::f64:
-      binary_.assign(reinterpret_cast<const char*>(values.data()),
-                     reinterpret_cast<const char*>(values.data() + values.size()));
-      break;
+    case SampleFormat::f64:  // the doubles as they are
+      file_.write(std::string_view(reinterpret_cast<const char*>(values.data()), values.size_bytes()));
+      return;
     case SampleFormat::npy:
       binary_.resize(t.size() * (d + 1) * sizeof(double));
       for (std::size_t i = 0; i < t.size(); ++i) {

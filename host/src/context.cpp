@@ -368,4 +368,8 @@ std::optional<Context> open_named_device(const std::string& name, std::string* a
   }
 }
 
+bool auto_prefers_cpu(const DeviceInfo& device, bool float32_requested) {
+  return device.type == VK_PHYSICAL_DEVICE_TYPE_CPU && !float32_requested;
+}
+
 }  // namespace bspline::vulkan

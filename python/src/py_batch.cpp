@@ -12,6 +12,7 @@
 
 #include "arrays.hpp"
 #include "bspline/batch.hpp"
+#include "bspline/parallel.hpp"
 #include "bspline/vulkan/batch.hpp"
 #include "py_sample.hpp"
 #include "py_spline.hpp"
@@ -64,11 +65,13 @@ class PyBatch {
       if (where.device) {
         sample_on_device(where, requests, nu, mode, data);
       } else {
-        for (std::size_t i = 0; i < size(); ++i) {
-          const Spline& s = splines_[i];
-          sample_on_cpu(s, requests[i].count, *requests[i].a, *requests[i].b, nu,
-                        mode.value_or(s.default_extrapolation()), data[i], where.single());
-        }
+        parallel_for(size(), 1, 0, [&](std::size_t begin, std::size_t end) {  // curves on every thread
+          for (std::size_t i = begin; i < end; ++i) {
+            const Spline& s = splines_[i];
+            sample_on_cpu(s, requests[i].count, *requests[i].a, *requests[i].b, nu,
+                          mode.value_or(s.default_extrapolation()), data[i], where.single(), 1);
+          }
+        });
       }
     }
     py::list list;

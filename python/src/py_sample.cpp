@@ -15,6 +15,10 @@ namespace bspline::python {
 
 Placement place(const std::string& device, std::optional<vulkan::Precision> requested) {
   Placement placement{device_cache().open(device), vulkan::Precision::f64};
+  if (placement.device && device == "auto" &&
+      vulkan::auto_prefers_cpu(placement.device->context.info(), requested == vulkan::Precision::f32)) {
+    placement.device = nullptr;  // lavapipe alone: the CPU path is the faster
+  }
   const bool float64 = !placement.device || placement.device->context.info().float64;
   placement.precision = requested.value_or(float64 ? vulkan::Precision::f64 : vulkan::Precision::f32);
   return placement;
@@ -53,17 +57,18 @@ double end_of(py::handle value, double fallback, const std::string& name) {
 }
 
 void sample_on_cpu(const Spline& spline, std::size_t count, double a, double b, int nu, Extrapolation mode,
-                   void* data, bool single) {
-  constexpr std::size_t block = 16384;
+                   void* data, bool single, unsigned threads) {
   const std::size_t d = spline.dimension();
-  std::vector<double> t(std::min(block, count));
-  std::vector<double> values(single ? t.size() * d : 0);
+  if (!single) {
+    spline.evaluate_grid(count, a, b, 0, {static_cast<double*>(data), count * d}, nu, mode, threads);
+    return;
+  }
+  constexpr std::size_t block = 1 << 18;  // samples evaluated in double, then rounded
+  std::vector<double> values(std::min(block, count) * d);
   for (std::size_t first = 0; first < count; first += block) {
-    const std::span<double> at(t.data(), std::min(block, count - first));
-    grid_positions(first, count, a, b, at);
-    double* target = single ? values.data() : static_cast<double*>(data) + first * d;
-    spline.evaluate(at, {target, at.size() * d}, nu, mode);
-    if (single) std::copy_n(values.data(), at.size() * d, static_cast<float*>(data) + first * d);
+    const std::span<double> chunk(values.data(), std::min(block, count - first) * d);
+    spline.evaluate_grid(count, a, b, first, chunk, nu, mode, threads);
+    std::copy(chunk.begin(), chunk.end(), static_cast<float*>(data) + first * d);
   }
 }
 

@@ -40,9 +40,9 @@ int order_of(py::handle nu, const std::string& name);
 double end_of(py::handle value, double fallback, const std::string& name);
 
 // `count` samples of d^nu f / dt^nu over [a, b] on the CPU, written (as doubles, or rounded to
-// floats with `single`) at `data`: count x dimension values.
+// floats with `single`) at `data`: count x dimension values, on up to `threads` threads (0: all).
 void sample_on_cpu(const Spline& spline, std::size_t count, double a, double b, int nu, Extrapolation mode,
-                   void* data, bool single);
+                   void* data, bool single, unsigned threads = 0);
 
 // BSpline.sample (see py_spline.cpp's docstring).
 py::array sample_spline(PySpline& self, py::handle count, py::handle a, py::handle b, py::handle nu, const std::string& device,

@@ -87,12 +87,24 @@ class Spline {
   SamplingDomain sampling_domain() const noexcept { return {domain_begin(), domain_end(), periodic()}; }
 
   // Writes d^order f / dt^order at every t into out (t.size() rows of dimension() values,
-  // row-major). Orders above the degree give 0. A periodic spline at t_m takes its value at t_0. Any order of t; sorted
-  // t costs O(1) per sample. Throws Error(parameter) for order < 0, a wrong out size, or periodic extrapolation of an
-  // open spline; Error(domain) under Extrapolation::error if some t is outside the domain or
-  // NaN (nothing is written then).
+  // row-major). Orders above the degree give 0. A periodic spline at t_m takes its value at
+  // t_0. Any order of t; sorted t costs O(1) per sample. Runs on up to `threads` threads (0:
+  // one per hardware thread; 1: the caller's alone), splitting t into pieces of tens of
+  // thousands of samples (fewer samples run on the caller's thread): every sample's value is
+  // the same bits whatever the thread count. Throws Error(parameter) for order < 0, a wrong out
+  // size, or periodic extrapolation of an open spline; Error(domain) under
+  // Extrapolation::error if some t is outside the domain or NaN (nothing is written then).
   void evaluate(std::span<const double> t, std::span<double> out, int order = 0,
-                std::optional<Extrapolation> mode = {}) const;
+                std::optional<Extrapolation> mode = {}, unsigned threads = 0) const;
+
+  // Samples first .. first + rows - 1 of the uniform grid of `total` samples over [a, b]
+  // (bspline/grid.hpp's rule, numpy.linspace's), rows = out.size() / dimension(), into out:
+  // the values evaluate() gives at those positions, bit for bit, without an array of them.
+  // Threads as for evaluate(). Throws what evaluate() throws (under Extrapolation::error, for
+  // a or b outside the domain), and Error(parameter) for a non-finite a or b, first + rows >
+  // total, or an out size that is not a multiple of dimension().
+  void evaluate_grid(std::size_t total, double a, double b, std::size_t first, std::span<double> out, int order = 0,
+                     std::optional<Extrapolation> mode = {}, unsigned threads = 0) const;
 
   // One t; returns dimension() values.
   std::vector<double> evaluate(double t, int order = 0, std::optional<Extrapolation> mode = {}) const;

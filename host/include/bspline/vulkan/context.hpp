@@ -167,4 +167,10 @@ class Context {
 // (or "auto", for a failure other than an absent device) cannot be opened.
 std::optional<Context> open_named_device(const std::string& name, std::string* absent = nullptr);
 
+// Whether a job that "auto" placed on `device` should run on the core's CPU path instead: true
+// where the device is a CPU implementation (lavapipe, SwiftShader: the same cores as the CPU
+// path, behind a shader compiler, a start-up and copies, and so slower for every job size
+// bench/run.sh measures) unless the job asks for float32 arithmetic, which only a device has.
+bool auto_prefers_cpu(const DeviceInfo& device, bool float32_requested);
+
 }  // namespace bspline::vulkan
