@@ -91,9 +91,10 @@ double bench_fits(const Data& data) {
   const double quintic = time_fit(points, 5, bspline::Boundary::natural());
   const double septic = time_fit(points, 7, bspline::Boundary::natural());
   const double cyclic = time_fit(closed, 3, bspline::Boundary::periodic());
-  std::printf("fits           degree 1 %.4f s (%.2fx Thomas)   degree 5 %.4f s (%.2fx)   degree 7 %.4f s (%.2fx)   "
-              "periodic cubic %.4f s (%.2fx)\n",
-              linear, linear / thomas, quintic, quintic / thomas, septic, septic / thomas, cyclic, cyclic / thomas);
+  std::printf(
+      "fits           degree 1 %.4f s (%.2fx Thomas)   degree 5 %.4f s (%.2fx)   degree 7 %.4f s (%.2fx)   "
+      "periodic cubic %.4f s (%.2fx)\n",
+      linear, linear / thomas, quintic, quintic / thomas, septic, septic / thomas, cyclic, cyclic / thomas);
   return fit;
 }
 
@@ -110,7 +111,8 @@ void bench_sorted(const Data& data, const bspline::Spline& spline, std::size_t c
   std::printf("write bound    %10.4f s  %8.1f Mdoubles/s  (one core storing %zu doubles)\n", bound, count / bound / 1e6,
               count);
   std::printf("sorted eval    %10.4f s  %8.1f Msamples/s  (%zu samples, %.0f%% of the write bound; vectors: %s)\n",
-              sorted, count / sorted / 1e6, count, 100 * bound / sorted, std::string(bspline::vector_variant()).c_str());
+              sorted, count / sorted / 1e6, count, 100 * bound / sorted,
+              std::string(bspline::vector_variant()).c_str());
   std::vector<double> p3(3 * data.p.size());
   for (std::size_t i = 0; i < data.p.size(); ++i) {
     for (std::size_t k = 0; k < 3; ++k) p3[3 * i + k] = data.p[i] * static_cast<double>(k + 1) + static_cast<double>(k);
@@ -119,14 +121,16 @@ void bench_sorted(const Data& data, const bspline::Spline& spline, std::size_t c
   const bspline::Spline quintic = bspline::interpolate({data.t, data.p, 1}, 5, bspline::Boundary::natural());
   const double spatial = best_time(3, [&] { space.evaluate(x, y, 0, {}, 1); });
   const double fifth = best_time(3, [&] { quintic.evaluate(x, scalar, 0, {}, 1); });
-  std::printf("sorted others  d = 3 cubic %.4f s (%.0f%% of 3x the write bound)   degree 5 %.4f s (%.0f%% of the bound)\n",
-              spatial, 300 * bound / spatial, fifth, 100 * bound / fifth);
+  std::printf(
+      "sorted others  d = 3 cubic %.4f s (%.0f%% of 3x the write bound)   degree 5 %.4f s (%.0f%% of the bound)\n",
+      spatial, 300 * bound / spatial, fifth, 100 * bound / fifth);
   const unsigned threads = bspline::resolve_threads(0);
   std::vector<double> check(count);
   const double all = best_time(3, [&] { spline.evaluate(x, check, 0, {}, 0); });
   spline.evaluate(x, scalar, 0, {}, 1);
   std::printf("sorted threads %10.4f s  %8.1f Msamples/s  (%u threads: %.2fx one; %s)\n", all, count / all / 1e6,
-              threads, sorted / all, std::equal(check.begin(), check.end(), scalar.begin()) ? "same bits" : "DIFFERENT BITS");
+              threads, sorted / all,
+              std::equal(check.begin(), check.end(), scalar.begin()) ? "same bits" : "DIFFERENT BITS");
 }
 
 int run(int argc, char** argv) {
@@ -164,15 +168,17 @@ int run(int argc, char** argv) {
   // Calculus on the same spline: not-a-knot's fit beside natural's (target: within 10%), the
   // integral over the domain and the roots of f (targets: each at most the fit's time).
   bspline::Spline not_a_knot = bspline::interpolate(points, 3, bspline::Boundary::not_a_knot());
-  const double knot_fit = best_time(5, [&] { not_a_knot = bspline::interpolate(points, 3, bspline::Boundary::not_a_knot()); });
+  const double knot_fit =
+      best_time(5, [&] { not_a_knot = bspline::interpolate(points, 3, bspline::Boundary::not_a_knot()); });
   std::vector<double> integral;
   const double integral_time = best_time(3, [&] { integral = spline.integral(a, b); });
   std::vector<bspline::Spline::Root> roots;
   const double roots_time = best_time(3, [&] { roots = spline.roots(0.0); });
-  std::printf("calculus       not-a-knot fit %.4f s (%.2fx natural's)   integral %.4f s (%.2fx the fit)   "
-              "roots %.4f s (%.2fx the fit, %zu roots)   checksum %.17g\n",
-              knot_fit, knot_fit / fit, integral_time, integral_time / fit, roots_time, roots_time / fit, roots.size(),
-              integral[0]);
+  std::printf(
+      "calculus       not-a-knot fit %.4f s (%.2fx natural's)   integral %.4f s (%.2fx the fit)   "
+      "roots %.4f s (%.2fx the fit, %zu roots)   checksum %.17g\n",
+      knot_fit, knot_fit / fit, integral_time, integral_time / fit, roots_time, roots_time / fit, roots.size(),
+      integral[0]);
   if (memory) {
     std::printf("peak memory    %10.3f GiB  (fit of m = 1e7 scalar points, cubic, whole process)\n",
                 peak_fit_memory_gib(10000001));

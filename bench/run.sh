@@ -2,8 +2,8 @@
 # Every performance figure, side by side with SciPy in one run, printed and written with the
 # machine it ran on to bench/RESULTS.md (the project's one current table):
 #   bash bench/run.sh [BUILD_DIR]     (default build/, configured with -DCMAKE_BUILD_TYPE=Release)
-# Needs python3-scipy (Debian) for /usr/bin/python3. Single thread on both sides (lavapipe uses
-# its own threads). BILLION=1 adds a 1e9-sample float32 stream. BASELINE=DIR (another build,
+# Needs python3-scipy (Debian) for /usr/bin/python3. bench_core is single-threaded but for its
+# "sorted threads" line, like SciPy (lavapipe and bspline sample use every core). BILLION=1 adds a 1e9-sample float32 stream. BASELINE=DIR (another build,
 # of an older commit) runs the Vulkan and batch benchmarks of both, alternating, the older's
 # lines marked "baseline |".
 set -euo pipefail
@@ -70,18 +70,32 @@ echo "== best of $rounds rounds each, and the ratios"
 awk '
   FNR == 1 { side++ }
   function keep(name, value) { if (!((side, name) in best) || value < best[side, name]) best[side, name] = value }
+  side == 1 && /^thomas /      { keep("thomas", $2) }
   side == 1 && /^fit /         { keep("fit", $2) }
-  side == 1 && /^sorted eval/  { keep("sorted", $3) }
+  side == 1 && /^fits /        { keep("linear", $4); keep("quintic", $10); keep("septic", $15); keep("periodic", $20) }
+  side == 1 && /^write bound/  { keep("bound", $3) }
+  side == 1 && /^sorted eval/  { keep("sorted", $3); variant = $NF; sub(/\)$/, "", variant) }
+  side == 1 && /^sorted others/ { keep("spatial", $7); keep("fifth", $17) }
+  side == 1 && /^sorted threads/ { keep("threads", $3); threads = $7; sub(/^\(/, "", threads) }
   side == 1 && /^calculus/     { keep("not_a_knot", $4); keep("integral", $9); keep("roots", $15) }
   /^random eval/               { count = $7; gsub(/[^0-9]/, "", count); keep("random", $3 / count) }
   side == 2 && /^make_interp/  { keep("fit", $2) }
   side == 2 && /^CubicSpline/  { keep("cubic", $2) }
   side == 2 && /^sorted eval/  { keep("sorted", $3) }
   END {
+    thomas = best[1, "thomas"]
     printf "fit          %.4f s   make_interp_spline %.4f s (%.1fx)   CubicSpline %.4f s (%.1fx)\n",
       best[1, "fit"], best[2, "fit"], best[2, "fit"] / best[1, "fit"], best[2, "cubic"], best[2, "cubic"] / best[1, "fit"]
-    printf "sorted eval  %.4f s   BSpline %.4f s (%.1fx)   (1e7 samples)\n",
-      best[1, "sorted"], best[2, "sorted"], best[2, "sorted"] / best[1, "sorted"]
+    printf "fit / Thomas Thomas algorithm %.4f s: natural cubic %.2fx (target <= 2x)   degree 1 %.2fx   degree 5 %.2fx   degree 7 %.2fx   periodic cubic %.2fx\n",
+      thomas, best[1, "fit"] / thomas, best[1, "linear"] / thomas, best[1, "quintic"] / thomas,
+      best[1, "septic"] / thomas, best[1, "periodic"] / thomas
+    printf "sorted eval  %.4f s   BSpline %.4f s (%.1fx)   (1e7 samples, one thread, vectors: %s)\n",
+      best[1, "sorted"], best[2, "sorted"], best[2, "sorted"] / best[1, "sorted"], variant
+    bound = best[1, "bound"]
+    printf "write bound  %.4f s to store 1e7 doubles: cubic d = 1 at %.0f%% of it (target >= 40%%)   d = 3 %.0f%% of 3x it   degree 5 %.0f%%\n",
+      bound, 100 * bound / best[1, "sorted"], 300 * bound / best[1, "spatial"], 100 * bound / best[1, "fifth"]
+    printf "all threads  %.4f s on %s threads: %.2fx one thread (target >= 1.8x on 2 cores), the same bits\n",
+      best[1, "threads"], threads, best[1, "sorted"] / best[1, "threads"]
     printf "random eval  %.3g s a sample   BSpline %.3g s a sample (%.0fx)\n",
       best[1, "random"], best[2, "random"], best[2, "random"] / best[1, "random"]
     printf "calculus     not-a-knot fit %.4f s (%.2fx natural)   integral over the domain %.4f s (%.2fx the fit)   roots %.4f s (%.2fx the fit)\n",
@@ -105,12 +119,14 @@ fi
 echo "== end to end: 10,000,000 samples of an m = 1e6 natural cubic to .f32"
 py "$here/scipy_bench.py" --points 1000000 "$work/pts.npy"
 ours=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 --device cpu -o "$work/ours.f32")
+one=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 --device cpu --threads 1 -o "$work/one.f32")
+auto=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 --device auto -o "$work/auto.f32")
 gpu32=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 --device gpu --precision f32 -o "$work/gpu32.f32")
 gpu64=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 --device gpu --precision f64 -o "$work/gpu64.f32")
 theirs=$(best_of_3 py "$here/scipy_bench.py" --job "$work/pts.npy" 10000000 "$work/scipy.f32")
-echo "bspline sample   ${ours} s (--device cpu), ${gpu32} s (--device gpu --precision f32), ${gpu64} s (--device gpu --precision f64)"
+echo "bspline sample   ${ours} s (--device cpu), ${one} s (--device cpu --threads 1), ${auto} s (--device auto), ${gpu32} s (--device gpu --precision f32), ${gpu64} s (--device gpu --precision f64)"
 echo "SciPy job        ${theirs} s   (python3 start-up, np.load, make_interp_spline, evaluate, tofile)"
-echo "speed-up         $(echo "$ours $gpu32 $gpu64 $theirs" | awk '{printf "%.2fx cpu, %.2fx gpu f32, %.2fx gpu f64", $4 / $1, $4 / $2, $4 / $3}')"
+echo "speed-up         $(echo "$ours $one $auto $gpu32 $gpu64 $theirs" | awk '{printf "%.2fx cpu (target >= 10x), %.2fx cpu on 1 thread, %.2fx auto, %.2fx gpu f32, %.2fx gpu f64", $6 / $1, $6 / $2, $6 / $3, $6 / $4, $6 / $5}')"
 if cmp -s "$work/ours.f32" "$work/scipy.f32"; then
   echo "outputs          identical, bit for bit"
 else

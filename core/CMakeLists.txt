@@ -29,6 +29,9 @@ target_link_libraries(bspline_core PUBLIC Threads::Threads PRIVATE $<BUILD_INTER
 # and AVX-512 clones do): that rounds differently, so a result would depend on the processor.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(bspline_core PRIVATE -ffp-contract=off)
+  # -Wpsabi warns that a SIMD block returned by value would pass differently between the AVX
+  # clones and the baseline: the evaluation's blocks never cross a call (always inlined).
+  target_compile_options(bspline_core PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>)
 endif()
 
 install(TARGETS bspline_core EXPORT bspline-targets

@@ -33,10 +33,12 @@ Spline fitted(std::size_t m, int degree, std::size_t d, bool periodic) {
   for (std::size_t i = 0; i <= m; ++i) {
     const double x = static_cast<double>(i);
     t[i] = x + 0.4 * std::sin(x);
-    for (std::size_t k = 0; k < d; ++k) p[i * d + k] = std::sin(t[i] / 5 + static_cast<double>(k)) * (1.0 + static_cast<double>(k));
+    for (std::size_t k = 0; k < d; ++k)
+      p[i * d + k] = std::sin(t[i] / 5 + static_cast<double>(k)) * (1.0 + static_cast<double>(k));
   }
   if (periodic) p = helpers::closed(p, d);
-  return bspline::interpolate({t, p, d}, degree, periodic ? bspline::Boundary::periodic() : bspline::Boundary::natural());
+  return bspline::interpolate({t, p, d}, degree,
+                              periodic ? bspline::Boundary::periodic() : bspline::Boundary::natural());
 }
 
 }  // namespace
@@ -74,7 +76,8 @@ TEST(ParallelFor, UsesSeveralThreadsAndOneWhenAskedFor) {
     bspline::parallel_for(64, 1, threads, [&](std::size_t, std::size_t) {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));  // long enough that no thread takes every piece
       const std::scoped_lock hold(lock);
-      if (std::find(ids.begin(), ids.end(), std::this_thread::get_id()) == ids.end()) ids.push_back(std::this_thread::get_id());
+      if (std::find(ids.begin(), ids.end(), std::this_thread::get_id()) == ids.end())
+        ids.push_back(std::this_thread::get_id());
     });
     return ids;
   };

@@ -65,6 +65,38 @@ TEST(Spline, SortedUnsortedAndSingleAgree) {
   }
 }
 
+// Dense sorted samples go through in SIMD blocks whose lanes may straddle two knot spans (d = 1
+// compiled apart); sparse ones through a run per interval: at any density, every value is the
+// one a single sample gets, bit for bit (degree 0 is what derivative(n) makes).
+TEST(Spline, SortedBlocksAtAnyDensityEqualSingleSamples) {
+  const std::vector<double> t = oracle::irregular_t(60, 21);
+  for (const std::size_t d : {1u, 2u}) {
+    const std::vector<double> p = oracle::random_values(60 * d, 22);
+    for (int degree : {1, 3, 5, 9}) {
+      const Spline fitted = interpolate({t, p, d}, degree, Boundary::natural());
+      for (const Spline& s : {fitted, fitted.derivative(degree)}) {
+        for (const std::size_t per_interval : {1u, 2u, 3u, 5u, 8u, 13u}) {
+          std::vector<double> x(59 * per_interval + 1);
+          for (std::size_t i = 0; i < x.size(); ++i) {
+            x[i] = t.front() + (t.back() - t.front()) * static_cast<double>(i) / static_cast<double>(x.size() - 1);
+          }
+          for (int order = 0; order <= s.degree(); ++order) {
+            std::vector<double> out(x.size() * d);
+            s.evaluate(x, out, order, {}, 1);
+            for (std::size_t i = 0; i < x.size(); ++i) {
+              const std::vector<double> single = s.evaluate(x[i], order);
+              for (std::size_t k = 0; k < d; ++k) {
+                ASSERT_EQ(out[i * d + k], single[k])
+                    << "degree " << s.degree() << " d " << d << " density " << per_interval << " order " << order;
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(Spline, AtTheEndsItInterpolatesExactlyEnough) {
   const Spline s = seed_spline();
   EXPECT_NEAR(s.evaluate(0.0)[0], 1.0, 1e-15);

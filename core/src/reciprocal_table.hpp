@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cstddef>
 #include <span>
 
@@ -27,6 +28,16 @@ class ReciprocalTable {
   // table when j is outside it.
   auto levels(std::span<const double> knots, int degree, std::size_t j, std::size_t last_span) {
     if (j < first_ || j >= end_) refill(knots, degree, j, last_span);
+    return held_levels(degree, j);
+  }
+  // Makes spans j and j + 1 (where j + 1 <= last_span) both held, so that the levels of one
+  // stay valid while those of the other are asked for.
+  void hold_pair(std::span<const double> knots, int degree, std::size_t j, std::size_t last_span) {
+    if (j < first_ || j + 1 >= end_) refill(knots, degree, j, last_span);
+  }
+  // levels() of a span held (asserted).
+  auto held_levels(int degree, std::size_t j) const {
+    assert(j >= first_ && j < end_);
     const std::size_t offset = j - first_ + static_cast<std::size_t>(degree);
     return [this, offset](int p) {
       return table_.data() + static_cast<std::size_t>(p - 1) * stride + offset - static_cast<std::size_t>(p);

@@ -53,7 +53,7 @@ inline void span_reciprocals(std::span<const double> knots, int runtime_degree, 
 // consecutive spans overlap), else span_reciprocals(). Updates `cached`. Same values as
 // span_reciprocals() in every case.
 template <int FixedDegree = 0>
-inline void update_span_reciprocals(std::span<const double> knots, int runtime_degree, std::size_t span,
+[[gnu::always_inline]] inline void update_span_reciprocals(std::span<const double> knots, int runtime_degree, std::size_t span,
                                     std::size_t& cached, SpanReciprocals& inverse) {
   const int degree = FixedDegree > 0 ? FixedDegree : runtime_degree;
   if (span == cached) return;
@@ -69,6 +69,42 @@ inline void update_span_reciprocals(std::span<const double> knots, int runtime_d
     level[p - 1] = 1.0 / (lambda[p] - lambda[0]);
   }
   cached = span;
+}
+
+// The triangle of basis_functions_with (below) over accessors: lambda[k] is l_{j+k} and
+// level_of(p)[r] level p's reciprocal r, each a double or a Value of one per lane (lanes in
+// different spans, each given its own span's knots and reciprocals: the arithmetic per lane is
+// the same). Preconditions: those of basis_functions_with.
+template <int FixedDegree = 0, typename Knots, typename Levels, typename Value>
+inline void basis_triangle(int runtime_degree, const Knots& lambda, const Levels& level_of, const Value& t, int order,
+                           Value* N) {
+  const int degree = FixedDegree > 0 ? FixedDegree : runtime_degree;
+  const Value zero{};  // 0 in every lane
+  if (order > degree) {
+    for (int r = 0; r <= degree; ++r) N[r] = zero;
+    return;
+  }
+  N[0] = zero + 1.0;
+  const int value_levels = degree - order;
+  for (int p = 1; p <= degree; ++p) {
+    const auto& level = level_of(p);
+    // N[r] holds N_{j-p+1+r}^{p-1}, whose support is [lambda[r+1-p], lambda[r+1]).
+    Value saved = zero;
+    if (p <= value_levels) {
+      for (int r = 0; r < p; ++r) {
+        const Value temp = N[r] * level[r];
+        N[r] = saved + (lambda[r + 1] - t) * temp;
+        saved = (t - lambda[r + 1 - p]) * temp;
+      }
+    } else {
+      for (int r = 0; r < p; ++r) {
+        const Value temp = static_cast<double>(p) * N[r] * level[r];
+        N[r] = saved - temp;
+        saved = temp;
+      }
+    }
+    N[p] = saved;
+  }
 }
 
 // Writes N_{j-n}^n(t) .. N_j^n(t) (order = 0) or their derivatives of the given order into
@@ -96,33 +132,7 @@ inline void basis_functions_with(std::span<const double> knots, int runtime_degr
   assert(span >= static_cast<std::size_t>(degree) && span + degree + 1 < knots.size());
   assert(out.size() > static_cast<std::size_t>(degree));
   const double* lambda = knots.data() + span;  // lambda[k] = l_{j+k}, k in [-n, n+1]
-  Value* N = out.data();
-  const Value zero{};  // 0 in every lane
-  if (order > degree) {
-    for (int r = 0; r <= degree; ++r) N[r] = zero;
-    return;
-  }
-  N[0] = zero + 1.0;
-  const int value_levels = degree - order;
-  for (int p = 1; p <= degree; ++p) {
-    const double* level = level_of(p);
-    // N[r] holds N_{j-p+1+r}^{p-1}, whose support is [lambda[r+1-p], lambda[r+1]).
-    Value saved = zero;
-    if (p <= value_levels) {
-      for (int r = 0; r < p; ++r) {
-        const Value temp = N[r] * level[r];
-        N[r] = saved + (lambda[r + 1] - t) * temp;
-        saved = (t - lambda[r + 1 - p]) * temp;
-      }
-    } else {
-      for (int r = 0; r < p; ++r) {
-        const Value temp = static_cast<double>(p) * N[r] * level[r];
-        N[r] = saved - temp;
-        saved = temp;
-      }
-    }
-    N[p] = saved;
-  }
+  basis_triangle<FixedDegree>(degree, lambda, level_of, t, order, out.data());
 }
 
 // The same with the span's reciprocals in a SpanReciprocals.

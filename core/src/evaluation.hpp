@@ -1,0 +1,244 @@
+// Internal: the CPU evaluation loop behind Spline::evaluate and Spline::evaluate_grid. Sorted
+// samples go through in blocks of SIMD lanes; whatever a block cannot take (extrapolation,
+// sparse samples, unsorted ones) through a span search and a run per knot interval. Every path
+// gives each sample the bits basis_functions() of one double gives it.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <span>
+
+#include "bspline/basis.hpp"
+#include "bspline/span.hpp"
+#include "bspline/spline.hpp"
+#include "reciprocal_table.hpp"
+#include "vector_clones.hpp"
+
+namespace bspline::evaluation {
+
+struct Job {
+  std::span<const double> knots;
+  const double* coefficients;
+  std::size_t dimension;
+  int degree, order;
+  Extrapolation how;
+  double a, b;  // the domain
+  bool periodic;
+  std::size_t intervals;
+};
+
+// Samples evaluated side by side: one SIMD vector of doubles (AVX2's width; two SSE2 registers on
+// the baseline build). The lanes of a block share one knot span.
+constexpr std::size_t block_lanes = 4;
+using Block = double __attribute__((vector_size(block_lanes * sizeof(double))));
+
+// Writes f at samples x[0..count) of span j into value[0..count * d), block_lanes at a time:
+// the run of sorted samples that one knot interval holds shares its knots, reciprocals and
+// coefficients, so a block costs what one sample costs. Each lane gets exactly the value that
+// basis_functions() of one double gives it. Preconditions: count >= 1, and those of
+// basis_functions.
+template <int FixedDegree>
+BSPLINE_VECTOR_CLONES void evaluate_run(const Job& job, std::size_t j, const SpanReciprocals& inverse, const double* x,
+                                        std::size_t count, double* value) {
+  const int n = FixedDegree > 0 ? FixedDegree : job.degree;
+  const std::size_t d = job.dimension;
+  const auto level_of = [&](int p) { return inverse.data() + static_cast<std::size_t>(p * (p - 1) / 2); };
+  const double* cj = job.coefficients + (j - static_cast<std::size_t>(n)) * d;
+  std::array<Block, max_degree + 1> N;
+  for (std::size_t first = 0; first < count; first += block_lanes) {
+    const std::size_t lanes = std::min(block_lanes, count - first);
+    Block t;
+    for (std::size_t l = 0; l < block_lanes; ++l) t[l] = x[first + (l < lanes ? l : 0)];  // spare lanes: a copy
+    basis_functions_with<FixedDegree>(job.knots, n, j, level_of, t, job.order, std::span<Block>(N));
+    for (std::size_t k = 0; k < d; ++k) {
+      Block sum{};
+      for (int r = 0; r <= n; ++r) sum += cj[static_cast<std::size_t>(r) * d + k] * N[static_cast<std::size_t>(r)];
+      for (std::size_t l = 0; l < lanes; ++l) value[(first + l) * d + k] = sum[l];
+    }
+  }
+}
+
+// A block's view of two adjacent spans j and j + 1: lane l takes span j + 1's knot, reciprocal
+// or coefficient where next[l] is set, span j's elsewhere.
+using Mask = std::int64_t __attribute__((vector_size(block_lanes * sizeof(double))));
+[[gnu::always_inline]] inline Block select(const Mask& next, double in_next, double in_here) {
+  const Block a = Block{} + in_next;
+  const Block b = Block{} + in_here;
+  return next ? a : b;
+}
+// The knots l_{j+k}, k in [1 - n, n], and the reciprocals of span j, each lane's own.
+struct StraddlingSpans {
+  std::array<Block, 2 * max_degree> knots;
+  std::array<Block, reciprocal_count(max_degree)> levels;
+  int n;
+  const Block& operator[](int k) const { return knots[static_cast<std::size_t>(k + n - 1)]; }
+};
+
+// Whether any / every lane of m is set, without a branch per lane.
+inline bool any_lane(const Mask& m) {
+  std::int64_t any = 0;
+  for (std::size_t l = 0; l < block_lanes; ++l) any |= m[l];
+  return any != 0;
+}
+inline bool every_lane(const Mask& m) {
+  std::int64_t all = -1;
+  for (std::size_t l = 0; l < block_lanes; ++l) all &= m[l];
+  return all != 0;
+}
+
+// Sorted samples in whole blocks of block_lanes consecutive samples, starting at x[0] in span
+// j, for as long as each block lies inside spans j and j + 1 (both inside the domain, so no
+// extrapolation rule applies): each lane runs the triangle with its own span's knots,
+// reciprocals and coefficients, the arithmetic of one double (so the bits of evaluate_run),
+// while dense samples keep every lane busy across span boundaries. Moves j along (the
+// table's reciprocals, divided a block of spans at a time, follow it); returns the samples
+// written, a multiple of block_lanes (0 where the first block does not qualify: the caller's
+// path takes that sample). Precondition: order <= degree.
+// FixedDimension 1: d = 1 known at compile time (0: any).
+template <int FixedDegree, std::size_t FixedDimension>
+BSPLINE_VECTOR_CLONES std::size_t evaluate_blocks(const Job& job, ReciprocalTable<FixedDegree>& table, std::size_t& j,
+                                                  const double* x, std::size_t count, double* value) {
+  const int n = FixedDegree > 0 ? FixedDegree : job.degree;
+  const std::size_t d = FixedDimension > 0 ? FixedDimension : job.dimension;
+  const double* knots = job.knots.data();
+  const std::size_t last_span = job.knots.size() - static_cast<std::size_t>(n) - 2;
+  std::array<Block, max_degree + 1> N;
+  StraddlingSpans straddling{{}, {}, n};
+  const auto offset = [](int p) { return static_cast<std::size_t>(p * (p - 1) / 2); };
+  std::size_t done = 0;
+  while (done + block_lanes <= count) {
+    Block t;
+    std::memcpy(&t, x + done, sizeof t);
+    const double end = j + 1 <= last_span ? knots[j + 2] : knots[j + 1];
+    if (!every_lane((t >= knots[j]) & (t < end))) break;  // NaN fails too
+    const Mask next = t >= knots[j + 1];
+    if (every_lane(next)) {  // the block is past span j: the walk steps one span
+      ++j;
+      continue;
+    }
+    const double* cj = job.coefficients + (j - static_cast<std::size_t>(n)) * d;
+    // The triangle and the sum over accessors of the block's knots, reciprocals and
+    // coefficients: lane by lane where it straddles two spans, broadcast where it does not.
+    // Inlined: a lambda is not cloned with its function, so as a call it would run the baseline.
+    const auto block = [&](const auto& lambda, const auto& level_of, const auto& coefficient)
+        __attribute__((always_inline)) {
+      basis_triangle<FixedDegree>(n, lambda, level_of, t, job.order, N.data());
+      for (std::size_t k = 0; k < d; ++k) {
+        Block sum{};
+        for (int r = 0; r <= n; ++r)
+          sum += coefficient(static_cast<std::size_t>(r) * d + k) * N[static_cast<std::size_t>(r)];
+        if (FixedDimension == 1) {
+          std::memcpy(value + done, &sum, sizeof sum);
+        } else {
+          for (std::size_t l = 0; l < block_lanes; ++l) value[(done + l) * d + k] = sum[l];
+        }
+      }
+    };
+    if (any_lane(next)) {
+      table.hold_pair(job.knots, n, j, last_span);
+      const auto here = table.held_levels(n, j);
+      const auto ahead = table.held_levels(n, j + 1);
+      for (int k = 1 - n; k <= n; ++k)
+        straddling.knots[static_cast<std::size_t>(k + n - 1)] = select(next, knots[j + 1 + k], knots[j + k]);
+      for (int p = 1; p <= n; ++p) {
+        for (int r = 0; r < p; ++r) straddling.levels[offset(p) + r] = select(next, ahead(p)[r], here(p)[r]);
+      }
+      block(
+          straddling, [&](int p) { return straddling.levels.data() + offset(p); },
+          [&](std::size_t at) __attribute__((always_inline)) { return select(next, cj[at + d], cj[at]); });
+    } else {
+      block(
+          knots + j, table.levels(job.knots, n, j, last_span), [&](std::size_t at) __attribute__((always_inline)) {
+            return Block{} + cj[at];
+          });
+    }
+    done += block_lanes;
+  }
+  return done;
+}
+
+constexpr std::size_t prefetch_distance = 8;  // samples; about the cache misses one sample's work covers
+
+// The evaluation loop: whole blocks of sorted samples inside the domain (evaluate_blocks)
+// wherever they qualify; else the extrapolation rule and the span search for one sample, then
+// evaluate_run() for it and the samples after it that lie in the same knot interval.
+// FixedDegree > 0 is the degree known at compile time (0: any), as in the shader.
+template <int FixedDegree>
+void evaluate_samples(const Job& job, std::span<const double> t, std::span<double> out) {
+  const int n = FixedDegree > 0 ? FixedDegree : job.degree;
+  const std::size_t d = job.dimension;
+  const double a = job.a;
+  const double b = job.b;
+  const double period = b - a;
+  const std::span<const double> knots = job.knots;
+  const auto first_span = static_cast<std::size_t>(n);
+  const std::size_t last_span = knots.size() - first_span - 2;
+  // Where the previous sample's span does not hold t, start from where t would lie if the knots
+  // were uniform: exact for even spacing, a few gallops away for moderately uneven spacing.
+  const double spans_per_unit = static_cast<double>(job.intervals) / period;
+  const double top = static_cast<double>(last_span - first_span);
+  const auto uniform_guess = [&](double x) {  // clamped before the conversion: t may be huge or inf
+    const double guess = (x - a) * spans_per_unit;
+    return guess > 0 ? first_span + static_cast<std::size_t>(std::min(guess, top)) : first_span;
+  };
+  std::size_t hint = first_span;
+  std::size_t cached_span = knots.size();  // the span whose reciprocals `inverse` holds
+  SpanReciprocals inverse{};               // for the runs
+  ReciprocalTable<FixedDegree> table;      // for the blocks
+  const bool blocks = job.order <= n;      // above the degree: zeros, below
+  for (std::size_t i = 0; i < t.size();) {
+    if (blocks && i + block_lanes <= t.size()) {
+      const std::size_t done =
+          d == 1 ? evaluate_blocks<FixedDegree, 1>(job, table, hint, t.data() + i, t.size() - i, out.data() + i)
+                 : evaluate_blocks<FixedDegree, 0>(job, table, hint, t.data() + i, t.size() - i, out.data() + i * d);
+      i += done;
+      if (done > 0) continue;
+    }
+    if (i + prefetch_distance < t.size()) {
+      // Unsorted samples jump: ask for the memory of a later one's likely span now, so that its
+      // cache misses overlap this sample's work instead of following it.
+      const std::size_t ahead = uniform_guess(t[i + prefetch_distance]);
+      __builtin_prefetch(knots.data() + ahead);
+      __builtin_prefetch(job.coefficients + (ahead - first_span) * d);
+    }
+    double x = t[i];
+    double* value = out.data() + i * d;
+    if (!(x >= a && x <= b)) {  // outside, or NaN
+      if (job.how == Extrapolation::nan) {
+        std::fill(value, value + d, std::numeric_limits<double>::quiet_NaN());
+        ++i;
+        continue;
+      }
+      if (job.how == Extrapolation::clamp) {
+        x = x < a ? a : (x > b ? b : x);
+      } else if (job.how == Extrapolation::periodic) {
+        x = a + std::fmod(x - a, period);
+        if (x < a) x += period;
+      }
+    }
+    if (job.order > n) {  // above the degree: zero (outside, after the extrapolation rule)
+      std::fill(value, value + d, 0.0);
+      ++i;
+      continue;
+    }
+    if (x == b && job.periodic) x = a;  // exact periodicity: the seam's knots carry rounding of + P
+    // (hint + 2 is a knot for degrees >= 1; degree 0 has no knot past t_m)
+    if (!(x >= knots[hint] && x < knots[std::min(hint + 2, knots.size() - 1)])) hint = uniform_guess(x);
+    const std::size_t j = find_span(knots, n, x, hint);
+    hint = j;
+    update_span_reciprocals<FixedDegree>(knots, n, j, cached_span, inverse);
+    // Knot interval j lies inside [a, b], so the raw samples after t[i] that it holds need no
+    // extrapolation rule and share its span (one, where the rule moved t[i]).
+    const bool moved = !(x == t[i]);
+    std::size_t end = i + 1;
+    while (!moved && end < t.size() && t[end] >= knots[j] && t[end] < knots[j + 1]) ++end;
+    evaluate_run<FixedDegree>(job, j, inverse, moved ? &x : t.data() + i, end - i, value);
+    i = end;
+  }
+}
+
+}  // namespace bspline::evaluation
