@@ -108,7 +108,7 @@ int run(int argc, char** argv) {
     for (std::size_t first = 0; first < samples; first += chunk) {
       const std::size_t n = std::min(chunk, samples - first);
       for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<double>(first + i) * step + a;
-      spline.evaluate(std::span<const double>(x.data(), n), std::span<double>(y.data(), n));
+      spline.evaluate(std::span<const double>(x.data(), n), std::span<double>(y.data(), n), 0, {}, 1);
       checksum += y[n / 2];
     }
     return static_cast<double>(samples) / seconds_since(start);

@@ -14,9 +14,11 @@ unsigned resolve_threads(unsigned threads) {
   return threads != 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
 }
 
-void parallel_for(std::size_t count, std::size_t grain, unsigned threads,
-                  const std::function<void(std::size_t, std::size_t)>& work) {
-  assert(grain >= 1);
+namespace detail {
+
+void parallel_pieces(std::size_t count, std::size_t grain, unsigned threads,
+                     const std::function<void(std::size_t, std::size_t)>& work) {
+  assert(grain >= 1 && count >= 2 * grain && threads != 1);
   const std::size_t most = resolve_threads(threads);
   // About four pieces a thread: enough to even out a noisy neighbour, few enough that each
   // piece's start-up (a span search, a buffer) stays negligible.
@@ -53,6 +55,8 @@ void parallel_for(std::size_t count, std::size_t grain, unsigned threads,
     if (failure) std::rethrow_exception(failure);
   }
 }
+
+}  // namespace detail
 
 std::string_view vector_variant() {
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
