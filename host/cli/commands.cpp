@@ -256,7 +256,7 @@ void run_sample(const SampleOptions& options) {
   // Where to evaluate, settled before the output file exists.
   std::optional<vulkan::Context> device = opening.get();
   if (device && options.device == "auto" && vulkan::auto_prefers_cpu(device->info(), options.precision == "f32")) {
-    device.reset();  // lavapipe alone: the CPU path is the faster (README, "Choosing a device")
+    device.reset();  // lavapipe alone: the CPU path is the faster (see the README on --device auto)
   }
   const vulkan::Precision precision =
       options.precision == "f32" || (device && !options.precision && !device->info().float64) ? vulkan::Precision::f32
