@@ -32,7 +32,7 @@ struct Job {
 };
 
 // Samples evaluated side by side: one SIMD vector of doubles (AVX2's width; two SSE2 registers on
-// the baseline build). The lanes of a block share one knot span.
+// the baseline build). A run's blocks share one knot span; evaluate_blocks' may straddle two.
 constexpr std::size_t block_lanes = 4;
 using Block = double __attribute__((vector_size(block_lanes * sizeof(double))));
 
