@@ -116,7 +116,10 @@ BSPLINE_VECTOR_CLONES std::size_t evaluate_blocks(const Job& job, ReciprocalTabl
     const double end = j + 1 <= last_span ? knots[j + 2] : knots[j + 1];
     if (!every_lane((t >= knots[j]) & (t < end))) break;  // NaN fails too
     const Mask next = t >= knots[j + 1];
-    if (every_lane(next)) {  // the block is past span j: the walk steps one span
+    // Degree 1's short triangle steps to the next span by a branch, which keeps j off the
+    // blocks' dependency chain; longer triangles hide that chain, and the branch's
+    // misprediction (about one a span) costs them more, so they step after the block below.
+    if (n == 1 && every_lane(next)) {
       ++j;
       continue;
     }
@@ -157,6 +160,7 @@ BSPLINE_VECTOR_CLONES std::size_t evaluate_blocks(const Job& job, ReciprocalTabl
           });
     }
     done += block_lanes;
+    if (n != 1) j += static_cast<std::size_t>(-next[block_lanes - 1]);  // the span of the block's last lane
   }
   return done;
 }
