@@ -8,7 +8,6 @@
 
 #include "arrays.hpp"
 #include "bspline/error.hpp"
-#include "bspline/grid.hpp"
 #include "py_spline.hpp"
 
 namespace bspline::python {
