@@ -36,6 +36,24 @@ struct Job {
 constexpr std::size_t block_lanes = 4;
 using Block = double __attribute__((vector_size(block_lanes * sizeof(double))));
 
+// The last step of every block: value[l * d + k] = sum_r coefficient(r * d + k) N[r] lane l's,
+// for lanes l < lanes (one vector store where FixedDimension is 1 and the block is whole).
+// coefficient(i) is coefficient i of the span: a double, or a Block of each lane's own.
+template <std::size_t FixedDimension, typename Coefficient>
+[[gnu::always_inline]] inline void write_sums(const Block* N, int n, std::size_t d, const Coefficient& coefficient,
+                                              std::size_t lanes, double* value) {
+  for (std::size_t k = 0; k < d; ++k) {
+    Block sum{};
+    for (int r = 0; r <= n; ++r)
+      sum += coefficient(static_cast<std::size_t>(r) * d + k) * N[static_cast<std::size_t>(r)];
+    if (FixedDimension == 1 && lanes == block_lanes) {
+      std::memcpy(value, &sum, sizeof sum);
+    } else {
+      for (std::size_t l = 0; l < lanes; ++l) value[l * d + k] = sum[l];
+    }
+  }
+}
+
 // Writes f at samples x[0..count) of span j into value[0..count * d), block_lanes at a time:
 // the run of sorted samples that one knot interval holds shares its knots, reciprocals and
 // coefficients, so a block costs what one sample costs. Each lane gets exactly the value that
@@ -54,11 +72,8 @@ BSPLINE_VECTOR_CLONES void evaluate_run(const Job& job, std::size_t j, const Spa
     Block t;
     for (std::size_t l = 0; l < block_lanes; ++l) t[l] = x[first + (l < lanes ? l : 0)];  // spare lanes: a copy
     basis_functions_with<FixedDegree>(job.knots, n, j, level_of, t, job.order, std::span<Block>(N));
-    for (std::size_t k = 0; k < d; ++k) {
-      Block sum{};
-      for (int r = 0; r <= n; ++r) sum += cj[static_cast<std::size_t>(r) * d + k] * N[static_cast<std::size_t>(r)];
-      for (std::size_t l = 0; l < lanes; ++l) value[(first + l) * d + k] = sum[l];
-    }
+    write_sums<0>(
+        N.data(), n, d, [&](std::size_t i) __attribute__((always_inline)) { return cj[i]; }, lanes, value + first * d);
   }
 }
 
@@ -130,16 +145,7 @@ BSPLINE_VECTOR_CLONES std::size_t evaluate_blocks(const Job& job, ReciprocalTabl
     const auto block = [&](const auto& lambda, const auto& level_of, const auto& coefficient)
         __attribute__((always_inline)) {
       basis_triangle<FixedDegree>(n, lambda, level_of, t, job.order, N.data());
-      for (std::size_t k = 0; k < d; ++k) {
-        Block sum{};
-        for (int r = 0; r <= n; ++r)
-          sum += coefficient(static_cast<std::size_t>(r) * d + k) * N[static_cast<std::size_t>(r)];
-        if (FixedDimension == 1) {
-          std::memcpy(value + done, &sum, sizeof sum);
-        } else {
-          for (std::size_t l = 0; l < block_lanes; ++l) value[(done + l) * d + k] = sum[l];
-        }
-      }
+      write_sums<FixedDimension>(N.data(), n, d, coefficient, block_lanes, value + done * d);
     };
     if (any_lane(next)) {
       table.hold_pair(job.knots, n, j, last_span);
@@ -156,7 +162,7 @@ BSPLINE_VECTOR_CLONES std::size_t evaluate_blocks(const Job& job, ReciprocalTabl
     } else {
       block(
           knots + j, table.levels(job.knots, n, j, last_span), [&](std::size_t at) __attribute__((always_inline)) {
-            return Block{} + cj[at];
+            return cj[at];
           });
     }
     done += block_lanes;

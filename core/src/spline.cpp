@@ -66,7 +66,6 @@ std::string_view to_string(Extrapolation mode) {
   return "?";
 }
 
-
 Spline::Spline(int degree, std::size_t dimension, std::span<const double> knots, std::span<const double> coefficients,
                Boundary boundary)
     : Spline(degree, dimension, detail::Vector<double>(knots.begin(), knots.end()),
@@ -156,6 +155,12 @@ namespace {
 
 constexpr std::size_t thread_grain = std::size_t{1} << 15;  // samples: a piece's start-up is negligible
 
+// What the evaluation loop reads of a spline, for one checked request.
+evaluation::Job job_of(const Spline& s, int order, Extrapolation how) {
+  return {s.knots(), s.coefficients().data(), s.dimension(),  s.degree(),   order,
+          how,       s.domain_begin(),        s.domain_end(), s.periodic(), s.intervals()};
+}
+
 }  // namespace
 
 void Spline::evaluate(std::span<const double> t, std::span<double> out, int order, std::optional<Extrapolation> mode,
@@ -166,11 +171,11 @@ void Spline::evaluate(std::span<const double> t, std::span<double> out, int orde
   }
   const Extrapolation how = check_sampling(sampling_domain(), order, mode, t);
   const std::size_t d = dimension_;
-  const evaluation::Job job{knots_,       coefficients_.data(), d, degree_, order, how, domain_begin(), domain_end(),
-                          periodic(), intervals()};
+  const evaluation::Job job = job_of(*this, order, how);
   with_fixed_degree(degree_, [&]<int Degree>() {
     parallel_for(t.size(), thread_grain, threads, [&](std::size_t begin, std::size_t end) {
-      evaluation::evaluate_samples<Degree>(job, t.subspan(begin, end - begin), out.subspan(begin * d, (end - begin) * d));
+      evaluation::evaluate_samples<Degree>(job, t.subspan(begin, end - begin),
+                                           out.subspan(begin * d, (end - begin) * d));
     });
   });
 }
@@ -181,16 +186,15 @@ void Spline::evaluate_grid(std::size_t total, double a, double b, std::size_t fi
   const std::size_t rows = out.size() / d;
   if (rows * d != out.size() || first > total || rows > total - first) {
     throw Error(ErrorKind::parameter, "output holds " + std::to_string(out.size()) + " values: not whole rows of " +
-                                          std::to_string(d) + " for samples " + std::to_string(first) + ".. of a grid of " +
-                                          std::to_string(total));
+                                          std::to_string(d) + " for samples " + std::to_string(first) +
+                                          ".. of a grid of " + std::to_string(total));
   }
   if (!std::isfinite(a) || !std::isfinite(b)) {
     throw Error(ErrorKind::parameter, "grid [" + format_number(a) + ", " + format_number(b) + "] is not finite");
   }
   const double ends[2] = {a, b};
   const Extrapolation how = check_sampling(sampling_domain(), order, mode, ends);
-  const evaluation::Job job{knots_,       coefficients_.data(), d, degree_, order, how, domain_begin(), domain_end(),
-                          periodic(), intervals()};
+  const evaluation::Job job = job_of(*this, order, how);
   with_fixed_degree(degree_, [&]<int Degree>() {
     parallel_for(rows, thread_grain, threads, [&](std::size_t begin, std::size_t end) {
       constexpr std::size_t block = 2048;  // positions made at a time: they stay in the L1 cache
