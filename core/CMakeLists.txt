@@ -11,6 +11,7 @@ add_library(bspline_core
   src/roots.cpp
   src/error.cpp
   src/interpolate.cpp
+  src/knot_insertion.cpp
   src/knots.cpp
   src/reciprocal_table.cpp
   src/spline.cpp

@@ -73,8 +73,9 @@
 // computed in double (bspline/derivative.hpp) over the knots from lambda_k, so the float32
 // shader never differences: its record names that spline (knot_base moved on by k,
 // coefficient_base at c^(k)), with DERIVATIVE 0. Orders above n evaluate a zero spline of
-// degree 0. Its knots are (hi, lo, width hi, width lo): the pairs of lambda_i - t_0 and of
-// lambda_{i+1} - lambda_i, both from doubles. In the outer half of the end spans and past the
+// degree 0. An open spline's knots and coefficients are its clamped form's (t_0 and t_m each
+// n + 1 times: end coefficients of the spline's own size). Its knots are (hi, lo, width hi,
+// width lo): the pairs of lambda_i - t_0 and of lambda_{i+1} - lambda_i, both from doubles. In the outer half of the end spans and past the
 // ends it evaluates that spline's end pieces in Taylor form about the end, in units of the end
 // span's width h: sum_i b_i ((t - end) / h)^i with b_i = f^(k+i)(end) h^i / i! from the host,
 // n - k + 1 rows of d at end_base for t_0, as many after them for t_m (evaluate.comp's

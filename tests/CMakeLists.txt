@@ -4,6 +4,7 @@ include(GoogleTest)
 # One file per concept of the core and the CLI; one executable so the build stays small.
 add_executable(bspline_tests
   test_knots.cpp
+  test_knot_insertion.cpp
   test_span.cpp
   test_basis.cpp
   test_banded.cpp

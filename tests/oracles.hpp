@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstddef>
 #include <random>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -28,6 +29,27 @@ inline double cox_de_boor_derivative(const std::vector<double>& l, std::size_t i
   if (p == 0) return 0.0;
   return p * (cox_de_boor_derivative(l, i, p - 1, k - 1, t) / (l[i + p] - l[i]) -
               cox_de_boor_derivative(l, i + 1, p - 1, k - 1, t) / (l[i + p + 1] - l[i + 1]));
+}
+
+// f(x) of a degree-p spline over knots l (repeated knots allowed) with coefficient rows c (d
+// values each), by de Boor's algorithm in long double on span mu (l_mu <= x < l_{mu+1}; an end
+// span for x past the ends, its polynomial continued). Precondition: p <= mu < l.size() - p - 1.
+inline std::vector<long double> de_boor(std::span<const double> l, std::size_t p, std::size_t d,
+                                        std::span<const long double> c, std::size_t mu, long double x) {
+  std::vector<long double> out(d);
+  std::vector<long double> w(p + 1);
+  for (std::size_t k = 0; k < d; ++k) {
+    for (std::size_t j = 0; j <= p; ++j) w[j] = c[(mu - p + j) * d + k];
+    for (std::size_t r = 1; r <= p; ++r) {
+      for (std::size_t j = p; j >= r; --j) {
+        const std::size_t i = mu - p + j;
+        const long double alpha = (x - l[i]) / (static_cast<long double>(l[i + p + 1 - r]) - l[i]);
+        w[j] = (1 - alpha) * w[j - 1] + alpha * w[j];
+      }
+    }
+    out[k] = w[p];
+  }
+  return out;
 }
 
 // Gaussian elimination with partial pivoting of a dense n x n system (row-major), one

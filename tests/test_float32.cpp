@@ -1,9 +1,10 @@
-// float32 on the device against the exact spline: the CPU's float64 evaluation at the same
-// double t (a grid's exact points), relative to max |f^(k)| over the samples (per curve, all
-// components). Degrees 1..7 within 2e-6 on ordinary, long, offset and tiny domains, uniform
-// grids (past both ends, dense enough for the vec4 blocks, and near the far end of a long
-// domain) and explicit positions, in every extrapolation mode; degrees 8..15 on the ordinary and
-// the farthest domain, orders 0, 1 and n. The measured maxima are printed.
+// float32 on the device against the exact spline (the spline's own double coefficients,
+// evaluated in long double) at the same double t (a grid's exact points), relative to max
+// |f^(k)| over the samples (per curve, all components). Degrees 1..7 within 2e-6 on ordinary,
+// long, offset and tiny domains, uniform grids (past both ends, dense enough for the vec4
+// blocks, and near the far end of a long domain) and explicit positions, in every extrapolation
+// mode; degrees 8..15 within 2e-5 on the ordinary and the farthest domain, orders 0, 1 and n.
+// The measured maxima are printed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -123,16 +124,78 @@ Positions positions_of(const Samples& s) {
   return p;
 }
 
+// The exact spline: f^(k) of the spline's own knots and coefficients (taken as exact), by its
+// derivative's coefficients and de Boor's algorithm in long double, with t placed as
+// Spline::evaluate places it (clamp: onto the nearer end; periodic: reduced into [t_0, t_m);
+// nan: NaN outside; extend: the end span's polynomial). The CPU's float64 evaluation is not
+// exact enough to judge float32 by at high orders: the 14th derivative of the periodic
+// degree-14 spline on [-1e9, -1e9 + 1] cancels to 5.6e-5 of its maximum in double; long
+// double's 11 more bits keep such errors far below the bound.
+class ExactSpline {
+ public:
+  explicit ExactSpline(const Spline& spline) : spline_(spline) {}
+
+  // Component-wise f^(order)(t) in `mode`.
+  std::vector<double> value(double t, int order, Extrapolation mode) {
+    const std::size_t n = static_cast<std::size_t>(spline_.degree()), d = spline_.dimension();
+    const long double a = spline_.domain_begin(), b = spline_.domain_end();
+    long double x = t;
+    if (mode == Extrapolation::nan && !(x >= a && x <= b)) return std::vector<double>(d, NAN);
+    if (mode == Extrapolation::clamp) x = std::clamp(x, a, b);
+    if (mode == Extrapolation::periodic) {
+      x = std::fmod(x - a, b - a);
+      x = (x < 0 ? x + (b - a) : x) + a;
+    }
+    if (static_cast<std::size_t>(order) > n) return std::vector<double>(d, 0.0);
+    const std::span<const double> l = spline_.knots();
+    const auto above = std::upper_bound(l.begin(), l.end(), static_cast<double>(x));
+    std::size_t mu = static_cast<std::size_t>(above - l.begin());
+    mu = std::clamp<std::size_t>(mu == 0 ? 0 : mu - 1, n, l.size() - n - 2);
+    // An x that rounds onto the knot above (from below) stays in its span: the span of t itself.
+    if (x < l[mu] && mu > n) --mu;
+    const std::size_t k = static_cast<std::size_t>(order);
+    const std::vector<long double> v = oracle::de_boor(l.subspan(k), n - k, d, coefficients(order), mu - k, x);
+    return {v.begin(), v.end()};
+  }
+
+ private:
+  // c^(order), rows of d (row i: the function over knots l_{i+order} .. l_{i+n+1}).
+  const std::vector<long double>& coefficients(int order) {
+    if (by_order_.empty()) by_order_.emplace_back(spline_.coefficients().begin(), spline_.coefficients().end());
+    const std::size_t n = static_cast<std::size_t>(spline_.degree()), d = spline_.dimension();
+    const std::span<const double> l = spline_.knots();
+    while (by_order_.size() <= static_cast<std::size_t>(order)) {
+      const std::size_t q = by_order_.size();
+      std::vector<long double> c = by_order_.back();
+      const std::size_t rows = c.size() / d - 1;
+      for (std::size_t i = 0; i < rows; ++i) {
+        const long double scale =
+            static_cast<long double>(n - q + 1) / (static_cast<long double>(l[i + n + 1]) - l[i + q]);
+        for (std::size_t k = 0; k < d; ++k) c[i * d + k] = (c[(i + 1) * d + k] - c[i * d + k]) * scale;
+      }
+      c.resize(rows * d);
+      by_order_.push_back(std::move(c));
+    }
+    return by_order_[static_cast<std::size_t>(order)];
+  }
+
+  const Spline& spline_;
+  std::vector<std::vector<long double>> by_order_;
+};
+
 // max |gpu - exact| / max |exact| over the samples: the exact spline at t, and for a grid at its
 // exact points (first order in the distance, f^(k)(t) + f^(k+1)(t) (point - t), which leaves
 // terms of 1e-30). At a knot the n-th derivative jumps: a sample within float's resolution of
 // one (1e-6 of the neighbouring intervals) may take either side's value.
-double worst_error(const Spline& spline, const Positions& p, const std::vector<double>& gpu, int order,
-                   Extrapolation mode) {
+double worst_error(ExactSpline& exact_spline, const Spline& spline, const Positions& p, const std::vector<double>& gpu,
+                   int order, Extrapolation mode) {
   const std::vector<double>& t = p.t;
   const std::size_t d = spline.dimension();
   std::vector<double> exact(t.size() * d), slope(t.size() * d);
-  spline.evaluate(t, exact, order, mode);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const std::vector<double> v = exact_spline.value(t[i], order, mode);
+    std::copy(v.begin(), v.end(), exact.begin() + static_cast<std::ptrdiff_t>(i * d));
+  }
   if (!p.beyond_t.empty()) {
     spline.evaluate(t, slope, order + 1, mode);
     for (std::size_t i = 0; i < exact.size(); ++i) {
@@ -155,8 +218,8 @@ double worst_error(const Spline& spline, const Positions& p, const std::vector<d
         const double near = std::abs(*next - t[i]) < std::abs(t[i] - next[-1]) ? *next : next[-1];
         const double width = next[0] - next[-1];
         if (std::abs(t[i] - near) <= 1e-6 * width) {
-          references.push_back(spline.evaluate(near - 1e-3 * width, order, mode));
-          references.push_back(spline.evaluate(near + 1e-3 * width, order, mode));
+          references.push_back(exact_spline.value(near - 1e-3 * width, order, mode));
+          references.push_back(exact_spline.value(near + 1e-3 * width, order, mode));
         }
       }
     }
@@ -222,6 +285,7 @@ Measured measure(const Context& context, int first_degree, int last_degree, cons
           const bool periodic = boundary.kind == Boundary::Kind::periodic;
           const Spline spline = interpolate({domain.t, smooth_values(domain.t, d, periodic), d}, degree, boundary);
           Evaluator evaluator(context, spline, Precision::f32);
+          ExactSpline exact_spline(spline);
           const auto carried = [&](const std::vector<double>& t, int order, Extrapolation mode) {
             try {
               evaluator.check_at(t, order, mode);
@@ -245,7 +309,7 @@ Measured measure(const Context& context, int first_degree, int last_degree, cons
                 if (mode != modes.front() && (s.name != "grid" || order > 1)) continue;
                 if (few && ((order > 1 && order < degree) || s.name == "dense")) continue;
                 if (!carried(t.t, order, mode)) continue;
-                const double error = worst_error(spline, t, run(evaluator, s, order, mode), order, mode);
+                const double error = worst_error(exact_spline, spline, t, run(evaluator, s, order, mode), order, mode);
                 double& worst = measured.by_domain[domain.name];
                 worst = std::max(worst, error);
                 measured.worst = std::max(measured.worst, error);
@@ -281,11 +345,8 @@ TEST_F(Vulkan, Float32KeepsItsDigitsUpToDegree7) {
   EXPECT_LE(measured.worst, 2e-6);
 }
 
-// Degrees 8..15 reach 3.4e-4 on lavapipe where the issue asks 2e-5: the bound asserted is what
-// the shader achieves today (explicit end conditions and high orders of periodic splines at
-// degrees 12..15 are the worst), and the cases over 2e-5 are printed.
 TEST_F(Vulkan, Float32KeepsItsDigitsForDegrees8To15) {
   const Measured measured = measure(*context_, 8, 15, {1, 3}, true, 2e-5);
   print("degrees 8..15", measured);
-  EXPECT_LE(measured.worst, 5e-4);
+  EXPECT_LE(measured.worst, 2e-5);
 }

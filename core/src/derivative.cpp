@@ -11,23 +11,42 @@
 namespace bspline {
 
 std::vector<double> derivative_coefficients(const Spline& spline, int order) {
-  assert(order >= 0 && order <= spline.degree());
-  const std::span<const double> knots = spline.knots();
-  const std::size_t n = static_cast<std::size_t>(spline.degree());
-  const std::size_t d = spline.dimension();
-  std::vector<double> c(spline.coefficients().begin(), spline.coefficients().end());
-  std::size_t rows = spline.coefficient_count();
-  for (std::size_t q = 1; q <= static_cast<std::size_t>(order); ++q) {
-    const double p = static_cast<double>(n - q + 1);  // the degree being differentiated
-    for (std::size_t i = 0; i + 1 < rows; ++i) {
-      const double scale = p / (knots[i + n + 1] - knots[i + q]);
-      for (std::size_t k = 0; k < d; ++k) c[i * d + k] = (c[(i + 1) * d + k] - c[i * d + k]) * scale;
-    }
-    --rows;
+  return derivative_coefficients<double>(spline.knots(), spline.degree(), spline.dimension(), spline.coefficients(),
+                                         order);
+}
+
+template <typename Real>
+void differentiate_coefficients(std::span<const double> knots, int degree, std::size_t dimension, std::vector<Real>& c,
+                                int order) {
+  assert(order >= 1 && order <= degree);
+  const std::size_t n = static_cast<std::size_t>(degree), q = static_cast<std::size_t>(order);
+  const std::size_t d = dimension;
+  const std::size_t rows = knots.size() - n - q;  // of c^(q - 1)
+  assert(c.size() == rows * d);
+  const Real p = static_cast<Real>(n - q + 1);  // the degree being differentiated
+  for (std::size_t i = 0; i + 1 < rows; ++i) {
+    const Real scale = p / (static_cast<Real>(knots[i + n + 1]) - static_cast<Real>(knots[i + q]));
+    for (std::size_t k = 0; k < d; ++k) c[i * d + k] = (c[(i + 1) * d + k] - c[i * d + k]) * scale;
   }
-  c.resize(rows * d);
+  c.resize((rows - 1) * d);
+}
+
+template <typename Real>
+std::vector<Real> derivative_coefficients(std::span<const double> knots, int degree, std::size_t dimension,
+                                          std::span<const Real> coefficients, int order) {
+  assert(order >= 0 && order <= degree);
+  assert(coefficients.size() == (knots.size() - static_cast<std::size_t>(degree) - 1) * dimension);
+  std::vector<Real> c(coefficients.begin(), coefficients.end());
+  for (int q = 1; q <= order; ++q) differentiate_coefficients(knots, degree, dimension, c, q);
   return c;
 }
+
+template void differentiate_coefficients(std::span<const double>, int, std::size_t, std::vector<double>&, int);
+template void differentiate_coefficients(std::span<const double>, int, std::size_t, std::vector<long double>&, int);
+template std::vector<double> derivative_coefficients(std::span<const double>, int, std::size_t, std::span<const double>,
+                                                     int);
+template std::vector<long double> derivative_coefficients(std::span<const double>, int, std::size_t,
+                                                          std::span<const long double>, int);
 
 Spline Spline::derivative(int k) const {
   if (k < 0 || k > degree_) {

@@ -9,6 +9,7 @@
 
 #include "bspline/derivative.hpp"
 #include "bspline/error.hpp"
+#include "bspline/knot_insertion.hpp"
 #include "curve_record.hpp"
 #include "kernel.hpp"
 
@@ -21,37 +22,60 @@ double largest_magnitude(std::span<const double> values) {
   return largest;
 }
 
-// float32's knots of one spline: (hi, lo) of lambda_i - t_0 and the pair of the width
-// lambda_{i+1} - lambda_i per knot, appended to `out`.
-void append_float_knots(const Spline& spline, std::vector<float>& out, DeviceCurve& curve) {
-  const std::span<const double> knots = spline.knots();
+// The form float32 evaluates: a periodic spline's own knots and coefficients, an open one's
+// clamped form (bspline/knot_insertion.hpp: end coefficients of the spline's own size).
+KnotsAndCoefficients float_form(const Spline& spline) {
+  if (spline.periodic()) {
+    return {{spline.knots().begin(), spline.knots().end()},
+            {spline.coefficients().begin(), spline.coefficients().end()}};  // widened exactly
+  }
+  return clamped_form(spline);
+}
+
+// float32's knots of one spline (`form`'s): (hi, lo) of lambda_i - t_0 and the pair of the
+// width lambda_{i+1} - lambda_i per knot, appended to `out`; the curve's limits from the
+// spline's own knots.
+void append_float_knots(const Spline& spline, const KnotsAndCoefficients& form, std::vector<float>& out,
+                        DeviceCurve& curve) {
+  const std::span<const double> own = spline.knots();
   const double origin = curve.domain.begin;
   const std::size_t n = static_cast<std::size_t>(spline.degree());
   curve.narrowest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < own.size(); ++i) {
+    if (i + 1 < own.size()) curve.narrowest = std::min(curve.narrowest, own[i + 1] - own[i]);
+    curve.farthest_knot = std::max(curve.farthest_knot, std::abs(own[i] - origin));
+  }
+  curve.end_width = std::min(own[n + 1] - own[n], own[own.size() - n - 1] - own[own.size() - n - 2]);
+  const std::span<const double> knots = form.knots;
   for (std::size_t i = 0; i < knots.size(); ++i) {
     const FloatPair at = pair_of(knots[i] - origin);
-    const double width = i + 1 < knots.size() ? knots[i + 1] - knots[i] : 0.0;
-    if (i + 1 < knots.size()) curve.narrowest = std::min(curve.narrowest, width);
-    curve.farthest_knot = std::max(curve.farthest_knot, std::abs(knots[i] - origin));
-    const FloatPair span = pair_of(width);
+    const FloatPair span = pair_of(i + 1 < knots.size() ? knots[i + 1] - knots[i] : 0.0);
     out.insert(out.end(), {at.hi, at.lo, span.hi, span.lo});
   }
-  curve.end_width = std::min(knots[n + 1] - knots[n], knots[knots.size() - n - 1] - knots[knots.size() - n - 2]);
 }
 
 // f^(q) at an end for q = 0..n, row q of d values: the first real span's at t_0, the last's at
-// t_m (its left limit, whatever a periodic spline's seam takes).
-std::vector<double> end_derivatives(const Spline& spline, bool right) {
-  const std::size_t n = static_cast<std::size_t>(spline.degree()), d = spline.dimension();
-  const std::size_t span = right ? n + spline.intervals() - 1 : n;
-  const double t = right ? spline.domain_end() : spline.domain_begin();
-  std::vector<double> basis((n + 1) * (n + 1));
-  basis_derivatives(spline.knots(), spline.degree(), span, t, spline.degree(), basis);
+// t_m (its left limit, whatever a periodic spline's seam takes). From `form`'s n + 1 rows and
+// 2n + 2 knots around the end span: each order's coefficients differenced in long double, and
+// summed against that order's basis at the end.
+std::vector<double> end_derivatives(const KnotsAndCoefficients& form, int degree, std::size_t d, bool right) {
+  const auto n = static_cast<std::size_t>(degree);
+  const std::size_t count = 2 * n + 2;
+  const std::span<const double> all_knots = form.knots;
+  const std::span<const long double> all_rows = form.coefficients;
+  const std::span<const double> knots = right ? all_knots.last(count) : all_knots.first(count);
+  const std::span<const long double> rows = right ? all_rows.last((n + 1) * d) : all_rows.first((n + 1) * d);
+  const double t = knots[right ? n + 1 : n];
   std::vector<double> out((n + 1) * d, 0.0);
-  const std::span<const double> c = spline.coefficients();
+  std::array<double, max_degree + 1> basis{};
   for (std::size_t q = 0; q <= n; ++q) {
-    for (std::size_t r = 0; r <= n; ++r) {
-      for (std::size_t k = 0; k < d; ++k) out[q * d + k] += c[(span - n + r) * d + k] * basis[q * (n + 1) + r];
+    const std::size_t p = n - q;  // the degree of f^(q)
+    const std::vector<long double> c = derivative_coefficients(knots, degree, d, rows, static_cast<int>(q));
+    basis_functions(knots.subspan(q, count - 2 * q), static_cast<int>(p), p, t, 0, basis);
+    for (std::size_t k = 0; k < d; ++k) {
+      long double sum = 0;
+      for (std::size_t r = 0; r <= p; ++r) sum += c[r * d + k] * basis[r];
+      out[q * d + k] = static_cast<double>(sum);
     }
   }
   return out;
@@ -74,9 +98,11 @@ void append_end_pieces(const Spline& spline, const std::array<std::vector<double
 }
 
 // float32's coefficients of one spline in window k: f^(k) and its end pieces, or where k is
-// above its degree the zero spline's m rows and end pieces.
-void append_float_order(const Spline& spline, const std::array<std::vector<double>, 2>& ends, std::size_t k,
-                        std::vector<double>& out, DeviceCurve& curve) {
+// above its degree the zero spline's m rows and end pieces. `form` holds f^(k)'s coefficients
+// (over its knots from lambda_k), and is left holding f^(k+1)'s.
+void append_float_order(const Spline& spline, KnotsAndCoefficients& form,
+                        const std::array<std::vector<double>, 2>& ends, std::size_t k, std::vector<double>& out,
+                        DeviceCurve& curve) {
   const std::size_t n = static_cast<std::size_t>(spline.degree()), d = spline.dimension();
   curve.order_base[k] = out.size();
   if (k > n) {
@@ -84,26 +110,37 @@ void append_float_order(const Spline& spline, const std::array<std::vector<doubl
     out.resize(out.size() + std::max<std::size_t>(spline.intervals(), 2) * d, 0.0);
     return;
   }
-  const std::vector<double> c = derivative_coefficients(spline, static_cast<int>(k));
-  curve.coefficient_bound[k] = largest_magnitude(c);
-  out.insert(out.end(), c.begin(), c.end());
+  const std::size_t first = out.size();
+  out.insert(out.end(), form.coefficients.begin(), form.coefficients.end());
+  curve.coefficient_bound[k] = largest_magnitude(std::span<const double>(out).subspan(first));
+  if (k < n) differentiate_coefficients(form.knots, spline.degree(), d, form.coefficients, static_cast<int>(k) + 1);
   curve.end_base[k] = out.size();
   append_end_pieces(spline, ends, k, out);
 }
 
 // float32's coefficients of all splines, window by window (each aligned for a descriptor).
-void append_float_coefficients(std::span<const Spline> splines, std::size_t align, std::vector<double>& out,
-                               std::vector<DeviceCurve>& curves) {
+void append_float_coefficients(std::span<const Spline> splines, std::span<KnotsAndCoefficients> forms,
+                               std::size_t align, std::vector<double>& out, std::vector<DeviceCurve>& curves) {
   int largest = 0;
   for (const Spline& spline : splines) largest = std::max(largest, spline.degree());
   std::vector<std::array<std::vector<double>, 2>> ends;
-  for (const Spline& spline : splines) ends.push_back({end_derivatives(spline, false), end_derivatives(spline, true)});
+  for (std::size_t i = 0; i < splines.size(); ++i) {
+    const int n = splines[i].degree();
+    const std::size_t d = splines[i].dimension();
+    ends.push_back({end_derivatives(forms[i], n, d, false), end_derivatives(forms[i], n, d, true)});
+  }
   const std::size_t windows = static_cast<std::size_t>(largest) + 2;
+  std::size_t per_window = align;  // at most: every f's rows and end pieces, and the alignment
+  for (const Spline& spline : splines) {
+    per_window += (spline.coefficient_count() + 2 * static_cast<std::size_t>(spline.degree() + 1)) * spline.dimension();
+  }
+  out.reserve(out.size() + windows * per_window);  // one allocation: growing copies it over and over
   std::array<Window, max_degree + 2> bounds{};
   for (std::size_t k = 0; k < windows; ++k) {
     out.resize((out.size() + align - 1) / align * align, 0.0);
     bounds[k].begin = out.size();
-    for (std::size_t i = 0; i < splines.size(); ++i) append_float_order(splines[i], ends[i], k, out, curves[i]);
+    for (std::size_t i = 0; i < splines.size(); ++i)
+      append_float_order(splines[i], forms[i], ends[i], k, out, curves[i]);
     bounds[k].end = out.size();
   }
   for (DeviceCurve& curve : curves) {
@@ -138,6 +175,12 @@ DeviceSplines upload_splines(const Context& context, std::span<const Spline> spl
   DeviceSplines device;
   std::vector<double> knots, coefficients;
   std::vector<float> float_knots;
+  std::vector<KnotsAndCoefficients> forms;
+  if (precision == Precision::f32) {
+    std::size_t all_knots = 0;
+    for (const Spline& spline : splines) all_knots += spline.knots().size();
+    float_knots.reserve(4 * all_knots);
+  }
   for (const Spline& spline : splines) {
     DeviceCurve curve{.degree = spline.degree(),
                       .dimension = spline.dimension(),
@@ -149,7 +192,8 @@ DeviceSplines upload_splines(const Context& context, std::span<const Spline> spl
       knots.insert(knots.end(), spline.knots().begin(), spline.knots().end());
       coefficients.insert(coefficients.end(), spline.coefficients().begin(), spline.coefficients().end());
     } else {
-      append_float_knots(spline, float_knots, curve);
+      forms.push_back(float_form(spline));
+      append_float_knots(spline, forms.back(), float_knots, curve);
     }
     device.curves.push_back(curve);
   }
@@ -157,7 +201,7 @@ DeviceSplines upload_splines(const Context& context, std::span<const Spline> spl
     for (DeviceCurve& curve : device.curves) curve.windows[0] = {0, coefficients.size()};
   } else {
     const std::size_t align = std::max<std::size_t>(context.info().min_storage_buffer_offset_alignment / 4, 1);
-    append_float_coefficients(splines, align, coefficients, device.curves);
+    append_float_coefficients(splines, forms, align, coefficients, device.curves);
   }
   check_size(std::max({knots.size(), float_knots.size() / 4, coefficients.size()}));
   check_windows(device.curves.front(), precision == Precision::f64 ? 8 : 4, context.info().max_storage_buffer_range);

@@ -7,6 +7,8 @@
 // float32 numbers itself.
 #pragma once
 
+#include <cstddef>
+#include <span>
 #include <vector>
 
 #include "bspline/spline.hpp"
@@ -18,5 +20,29 @@ namespace bspline {
 // spline's derivative is periodic: its last n - order rows repeat its first. Precondition:
 // 0 <= order <= spline.degree() (asserted).
 std::vector<double> derivative_coefficients(const Spline& spline, int order);
+
+// The same for a degree-`degree` spline of `dimension` over `knots` (which may repeat knots, as
+// clamped_form's do, as long as no difference lambda_{i+n+1} - lambda_{i+q} it divides by is
+// zero: true of increasing knots and of clamped ends), differenced in Real (double or long
+// double: the float32 upload differences in long double, since each order's rounding is
+// amplified by the next orders' differences). Precondition (asserted): 0 <= order <= degree,
+// coefficients.size() == (knots.size() - degree - 1) * dimension.
+template <typename Real>
+std::vector<Real> derivative_coefficients(std::span<const double> knots, int degree, std::size_t dimension,
+                                          std::span<const Real> coefficients, int order);
+extern template std::vector<double> derivative_coefficients(std::span<const double>, int, std::size_t,
+                                                            std::span<const double>, int);
+extern template std::vector<long double> derivative_coefficients(std::span<const double>, int, std::size_t,
+                                                                 std::span<const long double>, int);
+
+// One step of the same: c holds c^(order - 1) (rows of dimension) and is overwritten with
+// c^(order), one row fewer. For a caller that wants every order in turn. Preconditions
+// (asserted): 1 <= order <= degree, c.size() == (knots.size() - degree - order) * dimension.
+template <typename Real>
+void differentiate_coefficients(std::span<const double> knots, int degree, std::size_t dimension, std::vector<Real>& c,
+                                int order);
+extern template void differentiate_coefficients(std::span<const double>, int, std::size_t, std::vector<double>&, int);
+extern template void differentiate_coefficients(std::span<const double>, int, std::size_t, std::vector<long double>&,
+                                                int);
 
 }  // namespace bspline
