@@ -70,16 +70,16 @@
   U last_hi;          /* all bits set: fewer than two samples) */
 
 // float32 evaluates d^k f / dt^k as the spline of degree n - k whose coefficients the host
-// computed in double (bspline/derivative.hpp) over the knots from lambda_k, so the float32
+// computed in long double (bspline/derivative.hpp) over the knots from lambda_k, so the float32
 // shader never differences: its record names that spline (knot_base moved on by k,
 // coefficient_base at c^(k)), with DERIVATIVE 0. Orders above n evaluate a zero spline of
 // degree 0. An open spline's knots and coefficients are its clamped form's (t_0 and t_m each
-// n + 1 times: end coefficients of the spline's own size). Its knots are (hi, lo, width hi,
-// width lo): the pairs of lambda_i - t_0 and of lambda_{i+1} - lambda_i, both from doubles. In the outer half of the end spans and past the
-// ends it evaluates that spline's end pieces in Taylor form about the end, in units of the end
-// span's width h: sum_i b_i ((t - end) / h)^i with b_i = f^(k+i)(end) h^i / i! from the host,
-// n - k + 1 rows of d at end_base for t_0, as many after them for t_m (evaluate.comp's
-// near_an_end).
+// n + 1 times: end coefficients no larger than the interior's). Its knots are (hi, lo, width
+// hi, width lo): the pairs of lambda_i - t_0 and of lambda_{i+1} - lambda_i, both from doubles.
+// In the outer half of the end spans and past the ends it evaluates that spline's end pieces in
+// Taylor form about the end, in units of the end span's width h: sum_i b_i ((t - end) / h)^i
+// with b_i = f^(k+i)(end) h^i / i! from the host, n - k + 1 rows of d at end_base for t_0, as
+// many after them for t_m (evaluate.comp's near_an_end).
 
 // The dispatch's own fields, after the single curve's record in the push constants.
 #define BSPLINE_DISPATCH_UINTS 5

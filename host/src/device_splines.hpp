@@ -3,10 +3,10 @@
 // spline's own numbers. float32 holds what keeps its digits (shaders/interface.h): an open
 // spline in its clamped form (bspline/knot_insertion.hpp), each knot as the float pair of
 // lambda_i - t_0 with the width to the next, and the coefficients of every derivative f^(k),
-// computed in double, with its end pieces. Those lie order by order: window k
-// holds every curve's f^(k) (a zero spline where k is above a curve's degree), and a dispatch
-// binds only its order's window (with tangents: windows 0 and 1), so that the buffer may exceed
-// what one descriptor can bind.
+// differenced in long double, with its end pieces. Those lie order by order: window k holds
+// every curve's f^(k) (a zero spline where k is above a curve's degree), and a dispatch binds
+// only its order's window (with tangents: windows 0 and 1), so that the buffer may exceed what
+// one descriptor can bind.
 #pragma once
 
 #include <array>

@@ -2,9 +2,9 @@
 // SciPy's BSpline.derivative): d^k f / dt^k of f = sum_i c_i N_i^n over the knots lambda_0 ..
 // lambda_{m+2n} is sum_i c^(k)_i N_i^(n-k) over lambda_k .. lambda_{m+2n-k}, with
 //   c^(q)_i = (n - q + 1) (c^(q-1)_{i+1} - c^(q-1)_i) / (lambda_{i+n+1} - lambda_{i+q}).
-// Its coefficients are differences of the spline's, divided by knot differences, all in double:
-// the float32 Vulkan shader evaluates them as a spline of degree n - k instead of differencing
-// float32 numbers itself.
+// Its coefficients are differences of the spline's, divided by knot differences, in double (or
+// long double): the float32 Vulkan shader evaluates them as a spline of degree n - k instead of
+// differencing float32 numbers itself.
 #pragma once
 
 #include <cstddef>
