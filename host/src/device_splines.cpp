@@ -23,7 +23,7 @@ double largest_magnitude(std::span<const double> values) {
 }
 
 // The form float32 evaluates: a periodic spline's own knots and coefficients, an open one's
-// clamped form (bspline/knot_insertion.hpp: end coefficients of the spline's own size).
+// clamped form (bspline/knot_insertion.hpp: end coefficients no larger than the interior's).
 KnotsAndCoefficients float_form(const Spline& spline) {
   if (spline.periodic()) {
     return {{spline.knots().begin(), spline.knots().end()},
