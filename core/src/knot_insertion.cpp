@@ -14,23 +14,26 @@ struct Window {
   std::vector<Wide> knots, coefficients;
 };
 
-// Inserts x once (Boehm): with mu the last knot <= x, rows mu - n + 1 .. mu become convex
-// combinations (1 - a_j) c_{j-1} + a_j c_j, a_j = (x - l_j) / (l_{j+n} - l_j), of the rows
-// around them; rows after mu move up one. Precondition: l_{mu-n+1} <= x < l_{mu+1}, every row
-// it combines inside the window.
+// Inserts x once (Boehm): with mu the last knot <= x and s the knots equal to x, rows
+// mu - n + 1 .. mu - s become convex combinations (1 - a_j) c_{j-1} + a_j c_j, a_j = (x - l_j)
+// / (l_{j+n} - l_j), of the rows around them; the rows after them move up one (for the s rows
+// whose l_j is x, a_j = 0: c_{j-1} itself, and c_mu may be past the window's last row).
+// Precondition: l_n <= x < l_{mu+1}, mu + n inside the window.
 void insert_knot(Window& w, int degree, std::size_t d, Wide x) {
   const auto n = static_cast<std::size_t>(degree);
   const auto above = std::upper_bound(w.knots.begin(), w.knots.end(), x);
   assert(above != w.knots.begin() && above != w.knots.end());
   const auto mu = static_cast<std::size_t>(above - w.knots.begin()) - 1;
   assert(mu >= n && mu + n < w.knots.size());
+  std::size_t s = 0;
+  while (s < n && w.knots[mu - s] == x) ++s;
   const std::size_t rows = w.coefficients.size() / d;
   std::vector<Wide> c((rows + 1) * d);
   for (std::size_t j = 0; j <= rows; ++j) {
     for (std::size_t k = 0; k < d; ++k) {
       if (j + n <= mu) {
         c[j * d + k] = w.coefficients[j * d + k];
-      } else if (j > mu) {
+      } else if (j + s > mu) {
         c[j * d + k] = w.coefficients[(j - 1) * d + k];
       } else {
         const Wide a = (x - w.knots[j]) / (w.knots[j + n] - w.knots[j]);
