@@ -52,6 +52,7 @@ gtest_discover_tests(bspline_embedding_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENV
 # Sanitizer build: Vulkan's driver and layer stay mapped for LeakSanitizer, and its one
 # suppression, for the validation layer's own teardown (see sanitizer_hooks.cpp).
 if(BSPLINE_SANITIZE)
+  target_compile_definitions(bspline_tests PRIVATE BSPLINE_TESTS_SANITIZED=1)  # helpers::sanitizer_build
   add_library(bspline_sanitizer_hooks OBJECT sanitizer_hooks.cpp)
   foreach(program bspline_tests bspline_embedding_tests bspline)
     target_link_libraries(${program} PRIVATE bspline_sanitizer_hooks ${CMAKE_DL_LIBS})

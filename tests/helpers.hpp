@@ -9,6 +9,16 @@
 
 namespace helpers {
 
+// Whether this is the sanitizer build (BSPLINE_SANITIZE). It checks memory and undefined
+// behaviour, which the largest sweeps' biggest cases (million-point domains, every dimension)
+// exercise no differently from their others, at a cost that would make CI's run half as long
+// again: those sweeps leave such cases to the normal build, and say so in what they print.
+#ifdef BSPLINE_TESTS_SANITIZED
+inline constexpr bool sanitizer_build = true;
+#else
+inline constexpr bool sanitizer_build = false;
+#endif
+
 // The values with the last point set to the first: p_m = p_0, as periodic problems need.
 inline std::vector<double> closed(std::vector<double> p, std::size_t d) {
   std::copy_n(p.begin(), d, p.end() - static_cast<std::ptrdiff_t>(d));

@@ -4,7 +4,8 @@
 // long, offset and tiny domains, uniform grids (past both ends, dense enough for the vec4
 // blocks, and near the far end of a long domain) and explicit positions, in every extrapolation
 // mode; degrees 8..15 within 2e-5 on the ordinary and the farthest domain, orders 0, 1 and n.
-// The measured maxima are printed.
+// The measured maxima are printed. The sanitizer build leaves the long domains to the normal
+// build (helpers::sanitizer_build).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -273,7 +274,7 @@ struct Measured {
 Measured measure(const Context& context, int first_degree, int last_degree, const std::vector<std::size_t>& dims,
                  bool few, double bound) {
   Measured measured;
-  for (const Domain& domain : domains(!few)) {
+  for (const Domain& domain : domains(!few && !helpers::sanitizer_build)) {
     if (few && domain.name != "ordinary" && domain.name != "offset -1e9") continue;
     for (int degree = first_degree; degree <= last_degree; ++degree) {
       for (std::size_t b = 0; b < 3; ++b) {
@@ -331,8 +332,9 @@ Measured measure(const Context& context, int first_degree, int last_degree, cons
 void print(const char* what, const Measured& measured) {
   std::printf(
       "[ measured ] float32 against the exact spline, %s: worst %.3g of max |f^(k)| (%d jobs refused, "
-      "values past 1e30);",
-      what, measured.worst, measured.refused);
+      "values past 1e30%s);",
+      what, measured.worst, measured.refused,
+      helpers::sanitizer_build ? "; sanitizer build: the long domains are the normal build's" : "");
   for (const auto& [name, worst] : measured.by_domain) std::printf(" %s %.3g,", name.c_str(), worst);
   std::printf("\n");
 }

@@ -82,7 +82,7 @@ TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
   double worst32 = 0;
   const bool float64 = context_->info().float64;
   for (int degree = 1; degree <= 7; ++degree) {
-    for (std::size_t d = 1; d <= 4; ++d) {
+    for (std::size_t d = 1; d <= 4; d += helpers::sanitizer_build ? 3 : 1) {  // sanitizers: d = 1 and 4
       const std::size_t count = 14;  // m = 13, odd: even-degree periodic is solvable too
       const std::vector<double> t =
           oracle::irregular_t(count, 10u * static_cast<unsigned>(degree) + static_cast<unsigned>(d), -2.0);
@@ -142,8 +142,8 @@ TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
   EXPECT_LE(worst32, 2e-6);
   std::printf(
       "[ measured ] max relative difference to the CPU: float64 %.3g; float32 %.3g of max |f^(k)| against the exact "
-      "spline (orders 0..2, inside and up to two intervals past the ends)\n",
-      worst64, worst32);
+      "spline (orders 0..2, inside and up to two intervals past the ends)%s\n",
+      worst64, worst32, helpers::sanitizer_build ? "; sanitizer build: d = 1 and 4 only" : "");
 }
 
 TEST_F(Vulkan, UniformSamplesMatchTheCpuGrid) {
