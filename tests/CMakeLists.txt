@@ -56,6 +56,7 @@ if(BSPLINE_SANITIZE)
   add_library(bspline_sanitizer_hooks OBJECT sanitizer_hooks.cpp)
   foreach(program bspline_tests bspline_embedding_tests bspline)
     target_link_libraries(${program} PRIVATE bspline_sanitizer_hooks ${CMAKE_DL_LIBS})
+    target_link_options(${program} PRIVATE -Wl,--export-dynamic-symbol=dlclose)  # the loader's calls bind to it
   endforeach()
 endif()
 
@@ -69,7 +70,8 @@ set(consumer_compile_flags "")
 set(consumer_link_flags "")
 if(BSPLINE_SANITIZE)
   set(consumer_compile_flags "-fsanitize=address,undefined")
-  set(consumer_link_flags "-fsanitize=address,undefined $<TARGET_OBJECTS:bspline_sanitizer_hooks> -ldl")
+  set(consumer_link_flags
+      "-fsanitize=address,undefined $<TARGET_OBJECTS:bspline_sanitizer_hooks> -ldl -Wl,--export-dynamic-symbol=dlclose")
 endif()
 add_test(NAME Package.ConsumerBuildsAgainstAFreshInstall
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}

@@ -8,24 +8,15 @@
 //   behind when its instance is destroyed; those are reported even while it is mapped, and
 //   the one suppression below, naming only the layer's module, covers them. Mapped, the
 //   report can name the module; unmapped, no suppression could match.
+// So no module is ever unmapped here: dlclose below (exported from the program, so that the
+// loader's calls bind to it) keeps every module loaded. Unlike loading the driver and the layer
+// before main, it costs nothing in a process that never opens Vulkan (most of the CLI's runs;
+// loading lavapipe's LLVM took 0.3 s a process under the sanitizers).
 // The suppression matches any leak with a frame inside the layer, so memory of the driver's
 // that was allocated through the layer is not reported here; a Vulkan object the project
 // fails to destroy is still caught, by the validation layer itself (the tests fail on its
 // messages). Every other leak is reported.
-#include <dlfcn.h>
 
-#include <initializer_list>
-
-namespace {
-
-// Before main, so before any instance: a module that is not installed is simply not kept.
-[[maybe_unused]] const bool vulkan_modules_kept = [] {
-  for (const char* module : {"libvulkan_lvp.so", "libVkLayer_khronos_validation.so"}) {
-    dlopen(module, RTLD_LAZY | RTLD_NODELETE);
-  }
-  return true;
-}();
-
-}  // namespace
+extern "C" int dlclose(void*) { return 0; }  // the module stays mapped; "success"
 
 extern "C" const char* __lsan_default_suppressions() { return "leak:libVkLayer_khronos_validation.so\n"; }
