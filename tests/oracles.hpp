@@ -52,6 +52,23 @@ inline std::vector<long double> de_boor(std::span<const double> l, std::size_t p
   return out;
 }
 
+// The coefficients of the order-th derivative of a degree-n spline over knots l (rows of d), by
+// the definition c^(q)_i = (n - q + 1) (c^(q-1)_{i+1} - c^(q-1)_i) / (l_{i+n+1} - l_{i+q}), in
+// long double: row i multiplies the degree n - order function over l_{i+order} .. l_{i+n+1}.
+inline std::vector<long double> derivative_coefficients(std::span<const double> l, std::size_t n, std::size_t d,
+                                                        std::vector<long double> c, std::size_t order) {
+  for (std::size_t q = 1; q <= order; ++q) {
+    const std::size_t rows = c.size() / d - 1;
+    for (std::size_t i = 0; i < rows; ++i) {
+      const long double scale =
+          static_cast<long double>(n - q + 1) / (static_cast<long double>(l[i + n + 1]) - l[i + q]);
+      for (std::size_t k = 0; k < d; ++k) c[i * d + k] = (c[(i + 1) * d + k] - c[i * d + k]) * scale;
+    }
+    c.resize(rows * d);
+  }
+  return c;
+}
+
 // Gaussian elimination with partial pivoting of a dense n x n system (row-major), one
 // right-hand side per column of b (n x columns). Throws on a zero pivot.
 inline std::vector<double> dense_solve(std::vector<double> a, std::vector<double> b, std::size_t n,

@@ -160,22 +160,15 @@ class ExactSpline {
   }
 
  private:
-  // c^(order), rows of d (row i: the function over knots l_{i+order} .. l_{i+n+1}).
+  // c^(order), rows of d, each order from the one before (oracle::derivative_coefficients).
   const std::vector<long double>& coefficients(int order) {
     if (by_order_.empty()) by_order_.emplace_back(spline_.coefficients().begin(), spline_.coefficients().end());
     const std::size_t n = static_cast<std::size_t>(spline_.degree()), d = spline_.dimension();
-    const std::span<const double> l = spline_.knots();
     while (by_order_.size() <= static_cast<std::size_t>(order)) {
+      // One step from c^(q-1): its knots begin at l_{q-1}, which the definition's l_{i+q} skips.
       const std::size_t q = by_order_.size();
-      std::vector<long double> c = by_order_.back();
-      const std::size_t rows = c.size() / d - 1;
-      for (std::size_t i = 0; i < rows; ++i) {
-        const long double scale =
-            static_cast<long double>(n - q + 1) / (static_cast<long double>(l[i + n + 1]) - l[i + q]);
-        for (std::size_t k = 0; k < d; ++k) c[i * d + k] = (c[(i + 1) * d + k] - c[i * d + k]) * scale;
-      }
-      c.resize(rows * d);
-      by_order_.push_back(std::move(c));
+      by_order_.push_back(
+          oracle::derivative_coefficients(spline_.knots().subspan(q - 1), n - q + 1, d, by_order_.back(), 1));
     }
     return by_order_[static_cast<std::size_t>(order)];
   }

@@ -33,7 +33,7 @@ std::size_t span_of(std::span<const double> l, std::size_t n, double x) {
 std::vector<long double> value_of(std::span<const double> l, std::size_t n, std::size_t d,
                                   const std::vector<long double>& c, int order, double x) {
   const auto k = static_cast<std::size_t>(order);
-  const std::vector<long double> ck = derivative_coefficients(l, static_cast<int>(n), d, std::span(c), order);
+  const std::vector<long double> ck = oracle::derivative_coefficients(l, n, d, c, k);
   return oracle::de_boor(l.subspan(k), n - k, d, ck, span_of(l, n, x) - k, x);
 }
 

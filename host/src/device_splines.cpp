@@ -68,9 +68,10 @@ std::vector<double> end_derivatives(const KnotsAndCoefficients& form, int degree
   const double t = knots[right ? n + 1 : n];
   std::vector<double> out((n + 1) * d, 0.0);
   std::array<double, max_degree + 1> basis{};
+  std::vector<long double> c(rows.begin(), rows.end());  // f^(q)'s, order by order
   for (std::size_t q = 0; q <= n; ++q) {
     const std::size_t p = n - q;  // the degree of f^(q)
-    const std::vector<long double> c = derivative_coefficients(knots, degree, d, rows, static_cast<int>(q));
+    if (q > 0) differentiate_coefficients(knots, degree, d, c, static_cast<int>(q));
     basis_functions(knots.subspan(q, count - 2 * q), static_cast<int>(p), p, t, 0, basis);
     for (std::size_t k = 0; k < d; ++k) {
       long double sum = 0;

@@ -53,8 +53,9 @@ inline void span_reciprocals(std::span<const double> knots, int runtime_degree, 
 // consecutive spans overlap), else span_reciprocals(). Updates `cached`. Same values as
 // span_reciprocals() in every case.
 template <int FixedDegree = 0>
-[[gnu::always_inline]] inline void update_span_reciprocals(std::span<const double> knots, int runtime_degree, std::size_t span,
-                                    std::size_t& cached, SpanReciprocals& inverse) {
+[[gnu::always_inline]] inline void update_span_reciprocals(std::span<const double> knots, int runtime_degree,
+                                                           std::size_t span, std::size_t& cached,
+                                                           SpanReciprocals& inverse) {
   const int degree = FixedDegree > 0 ? FixedDegree : runtime_degree;
   if (span == cached) return;
   if (span != cached + 1) {
