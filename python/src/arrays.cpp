@@ -1,6 +1,10 @@
 #include "arrays.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <cstdlib>
+#include <new>
 #include <numeric>
 
 namespace bspline::python {
@@ -9,15 +13,19 @@ void value_error(const std::string& message) { throw py::value_error(message); }
 
 Doubles as_doubles(py::handle value, const std::string& name) {
   const py::array array = py::array::ensure(value);  // null where numpy cannot read it
-  if (!array) value_error(name + ": expected an array of real numbers, got " + std::string(py::str(py::type::of(value))));
+  if (!array)
+    value_error(name + ": expected an array of real numbers, got " + std::string(py::str(py::type::of(value))));
   const char kind = array.dtype().kind();
-  if (kind == 'c') value_error(name + ": expected real numbers, got complex values (dtype " + std::string(py::str(py::handle(array.dtype()))) + ")");
+  if (kind == 'c')
+    value_error(name + ": expected real numbers, got complex values (dtype " +
+                std::string(py::str(py::handle(array.dtype()))) + ")");
   if (kind != 'f' && kind != 'i' && kind != 'u') {
     value_error(name + ": expected real numbers, got dtype " + std::string(py::str(py::handle(array.dtype()))));
   }
   if (py::isinstance<Doubles>(array)) return py::reinterpret_borrow<Doubles>(array);
   Doubles converted = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(array);
-  if (!converted) value_error(name + ": cannot be read as float64 (dtype " + std::string(py::str(py::handle(array.dtype()))) + ")");
+  if (!converted)
+    value_error(name + ": cannot be read as float64 (dtype " + std::string(py::str(py::handle(array.dtype()))) + ")");
   return converted;
 }
 
@@ -48,16 +56,40 @@ std::string shape_text(const std::vector<py::ssize_t>& shape) {
   for (std::size_t i = 0; i < shape.size(); ++i) text += (i ? ", " : "") + std::to_string(shape[i]);
   return text + (shape.size() == 1 ? ",)" : ")");
 }
+
+// Large arrays in whole transparent huge pages: the first write to 40 MB of fresh 4 KiB pages
+// takes 10,000 page faults (about 10 ms on the project's VM, a quarter of what 1e7 float32
+// samples take to compute), to 2 MiB pages 20 (about 3 ms). Linux only advises; elsewhere, or
+// where huge pages are off, the array is an ordinary aligned one.
+constexpr std::size_t huge_page = std::size_t{2} << 20;
+constexpr std::size_t huge_enough = std::size_t{8} << 20;
+
+py::array huge_page_array(const py::dtype& dtype, const std::vector<py::ssize_t>& shape, std::size_t bytes) {
+  const std::size_t rounded = (bytes + huge_page - 1) / huge_page * huge_page;
+  void* data = std::aligned_alloc(huge_page, rounded);
+  if (data == nullptr) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+  madvise(data, rounded, MADV_HUGEPAGE);  // advice only: its failure changes nothing
+#endif
+  const py::capsule owner(data, [](void* memory) { std::free(memory); });
+  return py::array(dtype, shape, {}, data, owner);
+}
 }  // namespace
 
 py::array new_values(std::vector<py::ssize_t> leading, const ValueShape& shape, bool single) {
-  return py::array(value_dtype(shape, single), full_shape(std::move(leading), shape));
+  const py::dtype dtype = value_dtype(shape, single);
+  const std::vector<py::ssize_t> dims = full_shape(std::move(leading), shape);
+  const auto count = std::accumulate(dims.begin(), dims.end(), py::ssize_t{1}, std::multiplies<>());
+  const std::size_t bytes = static_cast<std::size_t>(count) * static_cast<std::size_t>(dtype.itemsize());
+  if (bytes < huge_enough) return py::array(dtype, dims);
+  return huge_page_array(dtype, dims, bytes);
 }
 
 void check_out(const py::array& out, const std::vector<py::ssize_t>& leading, const ValueShape& shape, bool single) {
   const py::dtype dtype = value_dtype(shape, single);
   if (!out.dtype().is(dtype) && !out.dtype().equal(dtype)) {
-    value_error("out: expected dtype " + std::string(py::str(py::handle(dtype))) + ", got " + std::string(py::str(py::handle(out.dtype()))));
+    value_error("out: expected dtype " + std::string(py::str(py::handle(dtype))) + ", got " +
+                std::string(py::str(py::handle(out.dtype()))));
   }
   const std::vector<py::ssize_t> expected = full_shape(leading, shape);
   const std::vector<py::ssize_t> got(out.shape(), out.shape() + out.ndim());
