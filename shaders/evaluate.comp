@@ -240,7 +240,7 @@ void write_sample(CurveRecord curve, uint g, REAL x, bool outside, uint j, uint 
 
 // The run's next sample (s, g) and its position x: whether it lies in span j (or gets NaN) on
 // the same curve. run_done: the run ends here; unplaced: the step did not place it (float32:
-// rebase does, outside the loop over samples).
+// rebase does).
 bool next_in_span(CurveRecord curve, uint first_sample, uint j, uint last_span, int n, int run_end, inout int s,
                   inout uint g, inout REAL x, inout bool outside, out bool unplaced, out bool run_done) {
   ++s;
@@ -289,22 +289,33 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
       uint j = locate(curve, g, n, d, first_span, last_span, cached_span, x, outside);
 
       bool run_done = false;
-      bool inside = true;  // x lies in span j (or gets NaN): the search's span holds it
       bool unplaced = false;
-      for (int walked = 0;;) {  // one span per pass
-        // One sample per pass, x in span j (or NaN). float32 takes its end spans (their Taylor
-        // pieces) in a loop of their own, which the other spans' samples skip.
-        const bool end_span = TAYLOR_ENDS && (j == first_span || j == last_span);
-        const bool wrote = inside;
-        for (bool more = inside && end_span; more;) {
-          write_sample(curve, g, x, outside, j, first_span, last_span, n, d, target_base, true);
-          more = next_in_span(curve, first_sample, j, last_span, n, run_end, s, g, x, outside, unplaced, run_done);
+      // float32's end spans, one sample per pass: their Taylor pieces, the extrapolation rules
+      // and the samples a step cannot place (placed exactly). Here, once per search, and not in
+      // the span loop below, which holds the interior spans only (a step into the last span
+      // searches): lavapipe runs a loop's body at least once each time it reaches the loop,
+      // masked for the lanes that do not need it, and the span loop is where sorted samples
+      // spend their time.
+      const bool end_span = TAYLOR_ENDS && (j == first_span || j == last_span);
+      for (bool more = end_span; more;) {
+        write_sample(curve, g, x, outside, j, first_span, last_span, n, d, target_base, true);
+        more = next_in_span(curve, first_sample, j, last_span, n, run_end, s, g, x, outside, unplaced, run_done);
+        if (unplaced) {
+          unplaced = false;
+          x = rebase(curve, g, j, x, outside);
+          more = outside || (x >= span_begin(n) && (x < span_end(n) || j == last_span));
         }
-        for (bool more = inside && !end_span; more;) {
+      }
+      if (run_done) break;
+
+      bool inside = !end_span;  // x lies in span j (or gets NaN): the search's span holds it
+      for (int walked = 0;;) {  // one span per pass
+        const bool wrote = inside;
+        for (bool more = inside; more;) {  // one sample per pass, x in span j (or NaN)
           write_sample(curve, g, x, outside, j, first_span, last_span, n, d, target_base, false);
           more = next_in_span(curve, first_sample, j, last_span, n, run_end, s, g, x, outside, unplaced, run_done);
         }
-        if (unplaced) {  // float32: the sample the step did not place, placed exactly
+        if (EXPLICIT != 0 && unplaced) {  // float32: the explicit t the step did not place, placed exactly
           unplaced = false;
           x = rebase(curve, g, j, x, outside);
           inside = outside || (x >= span_begin(n) && (x < span_end(n) || j == last_span));
@@ -312,13 +323,14 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
         }
         // The sample lies past span j: step on, up to WALK knots without a sample, else search.
         if (wrote) walked = 0;
-        if (run_done || j == last_span || !(x >= span_end(n)) || walked == WALK) break;
+        const bool into_an_end = TAYLOR_ENDS && j + 1u == last_span;
+        if (run_done || j == last_span || into_an_end || !(x >= span_end(n)) || walked == WALK) break;
         ++walked;
         follow_frame(curve, j);
         ++j;
         next_span(curve, j, n, d);
         cached_span = j;
-        x = rebase(curve, g, j, x, outside);
+        x = stepped_position(curve, g, j, x, outside);
         inside = x < span_end(n) || j == last_span;  // x >= span_begin(n), the knot just passed
       }
       if (run_done) break;

@@ -86,6 +86,7 @@ REAL block_position(CurveRecord curve, uint g) {
 void split_step(CurveRecord curve) {}
 void follow_frame(CurveRecord curve, uint j) {}
 REAL rebase(CurveRecord curve, uint g, uint j, REAL x, inout bool outside) { return x; }
+REAL stepped_position(CurveRecord curve, uint g, uint j, REAL x, inout bool outside) { return x; }
 
 // Searches sample g's span, loads it into the cache unless it is there, and gives its position.
 uint locate(CurveRecord curve, uint g, int n, int d, uint first_span, uint last_span, inout uint cached_span,
@@ -225,6 +226,14 @@ REAL rebase(CurveRecord curve, uint g, uint j, REAL x, inout bool outside) {
   bool moved;
   const vec2 t = exact_position(curve, g, outside, moved);
   return place_in_span(curve, g, j, t, moved);
+}
+
+// Sample g in span j's frame after the cache stepped from span j - 1 to the interior span j:
+// inside the domain no rule moves a sample, so a grid's follows from the anchor whatever the
+// mode; an explicit t is placed exactly.
+REAL stepped_position(CurveRecord curve, uint g, uint j, REAL x, inout bool outside) {
+  if (EXPLICIT == 0) return anchored_position(g);
+  return rebase(curve, g, j, x, outside);
 }
 
 // Searches sample g's span, loads it into the cache unless it is there, and gives its position.

@@ -19,6 +19,17 @@ inline constexpr bool sanitizer_build = true;
 inline constexpr bool sanitizer_build = false;
 #endif
 
+// The degrees first..last a sweep takes: all of them, or in the sanitizer build the two ends and
+// the multiples of 3 between (1..7: 1, 3, 6, 7; 8..15: 8, 9, 12, 15), odd and even degrees both,
+// whose code paths are the others' with other loop counts.
+inline std::vector<int> sweep_degrees(int first, int last) {
+  std::vector<int> degrees;
+  for (int degree = first; degree <= last; ++degree) {
+    if (!sanitizer_build || degree == first || degree == last || degree % 3 == 0) degrees.push_back(degree);
+  }
+  return degrees;
+}
+
 // The values with the last point set to the first: p_m = p_0, as periodic problems need.
 inline std::vector<double> closed(std::vector<double> p, std::size_t d) {
   std::copy_n(p.begin(), d, p.end() - static_cast<std::ptrdiff_t>(d));

@@ -4,8 +4,8 @@
 // long, offset and tiny domains, uniform grids (past both ends, dense enough for the vec4
 // blocks, and near the far end of a long domain) and explicit positions, in every extrapolation
 // mode; degrees 8..15 within 2e-5 on the ordinary and the farthest domain, orders 0, 1 and n.
-// The measured maxima are printed. The sanitizer build leaves the long domains to the normal
-// build (helpers::sanitizer_build).
+// The measured maxima are printed. The sanitizer build leaves the long domains and some degrees
+// to the normal build (helpers::sanitizer_build, sweep_degrees).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -269,7 +269,7 @@ Measured measure(const Context& context, int first_degree, int last_degree, cons
   Measured measured;
   for (const Domain& domain : domains(!few && !helpers::sanitizer_build)) {
     if (few && domain.name != "ordinary" && domain.name != "offset -1e9") continue;
-    for (int degree = first_degree; degree <= last_degree; ++degree) {
+    for (int degree : helpers::sweep_degrees(first_degree, last_degree)) {
       for (std::size_t b = 0; b < 3; ++b) {
         const std::size_t d = dims[(static_cast<std::size_t>(degree) + b) % dims.size()];
         const std::vector<Boundary> conditions = boundaries(degree, d);
@@ -327,7 +327,7 @@ void print(const char* what, const Measured& measured) {
       "[ measured ] float32 against the exact spline, %s: worst %.3g of max |f^(k)| (%d jobs refused, "
       "values past 1e30%s);",
       what, measured.worst, measured.refused,
-      helpers::sanitizer_build ? "; sanitizer build: the long domains are the normal build's" : "");
+      helpers::sanitizer_build ? "; sanitizer build: the long domains and degrees 2, 4, 5, 10, 11, 13, 14 are the normal build's" : "");
   for (const auto& [name, worst] : measured.by_domain) std::printf(" %s %.3g,", name.c_str(), worst);
   std::printf("\n");
 }

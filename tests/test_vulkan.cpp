@@ -81,7 +81,7 @@ TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
   double worst64 = 0;
   double worst32 = 0;
   const bool float64 = context_->info().float64;
-  for (int degree = 1; degree <= 7; ++degree) {
+  for (int degree : helpers::sweep_degrees(1, 7)) {
     for (std::size_t d = 1; d <= 4; d += helpers::sanitizer_build ? 3 : 1) {  // sanitizers: d = 1 and 4
       const std::size_t count = 14;  // m = 13, odd: even-degree periodic is solvable too
       const std::vector<double> t =
@@ -143,7 +143,7 @@ TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
   std::printf(
       "[ measured ] max relative difference to the CPU: float64 %.3g; float32 %.3g of max |f^(k)| against the exact "
       "spline (orders 0..2, inside and up to two intervals past the ends)%s\n",
-      worst64, worst32, helpers::sanitizer_build ? "; sanitizer build: d = 1 and 4 only" : "");
+      worst64, worst32, helpers::sanitizer_build ? "; sanitizer build: d = 1 and 4, degrees 1, 3, 6, 7 only" : "");
 }
 
 TEST_F(Vulkan, UniformSamplesMatchTheCpuGrid) {
