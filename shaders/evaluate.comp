@@ -238,9 +238,15 @@ void write_sample(CurveRecord curve, uint g, REAL x, bool outside, uint j, uint 
   }
 }
 
+// Whether span j holds x (its frame's position), or x gets NaN (outside): the last span
+// holds everything past it.
+bool span_holds(REAL x, bool outside, uint j, uint last_span, int n) {
+  return outside || (x >= span_begin(n) && (x < span_end(n) || j == last_span));
+}
+
 // The run's next sample (s, g) and its position x: whether it lies in span j (or gets NaN) on
 // the same curve. run_done: the run ends here; unplaced: the step did not place it (float32:
-// rebase does).
+// place_exactly does).
 bool next_in_span(CurveRecord curve, uint first_sample, uint j, uint last_span, int n, int run_end, inout int s,
                   inout uint g, inout REAL x, inout bool outside, out bool unplaced, out bool run_done) {
   ++s;
@@ -249,7 +255,14 @@ bool next_in_span(CurveRecord curve, uint first_sample, uint j, uint last_span, 
   unplaced = false;
   if (run_done) return false;
   x = span_position(curve, g, j, last_span, outside, unplaced);
-  return !unplaced && (outside || (x >= span_begin(n) && (x < span_end(n) || j == last_span)));
+  return !unplaced && span_holds(x, outside, j, last_span, n);
+}
+
+// float32: sample g, which the step left unplaced, placed exactly in span j's frame (rebase);
+// whether span j holds it.
+bool place_exactly(CurveRecord curve, uint g, uint j, uint last_span, int n, inout REAL x, inout bool outside) {
+  x = rebase(curve, g, j, x, outside);
+  return span_holds(x, outside, j, last_span, n);
 }
 
 // Samples s_begin .. s_end - 1 of an invocation's RUN (sample_of), one at a time.
@@ -302,8 +315,7 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
         more = next_in_span(curve, first_sample, j, last_span, n, run_end, s, g, x, outside, unplaced, run_done);
         if (unplaced) {
           unplaced = false;
-          x = rebase(curve, g, j, x, outside);
-          more = outside || (x >= span_begin(n) && (x < span_end(n) || j == last_span));
+          more = place_exactly(curve, g, j, last_span, n, x, outside);
         }
       }
       if (run_done) break;
@@ -317,8 +329,7 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
         }
         if (EXPLICIT != 0 && unplaced) {  // float32: the explicit t the step did not place, placed exactly
           unplaced = false;
-          x = rebase(curve, g, j, x, outside);
-          inside = outside || (x >= span_begin(n) && (x < span_end(n) || j == last_span));
+          inside = place_exactly(curve, g, j, last_span, n, x, outside);
           if (inside) continue;
         }
         // The sample lies past span j: step on, up to WALK knots without a sample, else search.

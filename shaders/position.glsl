@@ -217,9 +217,9 @@ REAL span_position(CurveRecord curve, uint g, uint j, uint last_span, out bool o
 // inside the domain, its windows' ends checked).
 REAL block_position(CurveRecord curve, uint g) { return anchored_position(g); }
 
-// Sample g placed in span j's frame (after the cache moved to another span, or where
-// span_position left it unplaced): from the anchor where a grid extends (a specialization: no
-// rule moves its samples, and its anchor is always set), else exactly. lavapipe runs the exact
+// Sample g placed in span j's frame where span_position left it unplaced (in an end span, or
+// an explicit t): from the anchor where a grid extends (a specialization: no rule moves its
+// samples, and its anchor is always set), else exactly. lavapipe runs the exact
 // placement wherever it is compiled in, taken or not.
 REAL rebase(CurveRecord curve, uint g, uint j, REAL x, inout bool outside) {
   if (EXPLICIT == 0 && EXTRAPOLATION == int(EXTEND)) return anchored_position(g);
