@@ -15,10 +15,10 @@
 #include "array_scan.hpp"
 #include "bspline/basis.hpp"
 #include "bspline/error.hpp"
+#include "bspline/interpolate.hpp"
 #include "bspline/knots.hpp"
 #include "reciprocal_table.hpp"
 #include "validate_points.hpp"
-#include "bspline/interpolate.hpp"
 
 namespace bspline::collocation {
 
@@ -264,7 +264,12 @@ class OpenRows {
     basis_functions_with<Degree>(knots_, static_cast<int>(n), i + n, levels, problem_.points.t[i], 0, out);
     if (out[n] != 0.0) throw overflow_error(r, problem_.points.t[i]);  // NaN: the basis broke down
     if (!direct) std::copy_n(N.data(), n, entries.data() + offset);
-    std::copy_n(problem_.points.values.data() + i * problem_.points.dimension, rhs.size(), rhs.data());
+    const double* value = problem_.points.values.data() + i * problem_.points.dimension;
+    if (rhs.size() == 1) {
+      rhs[0] = value[0];  // not a call to memmove
+    } else {
+      std::copy_n(value, rhs.size(), rhs.data());
+    }
   }
 
  private:

@@ -51,6 +51,12 @@ struct BandedFactors {
   std::size_t right(std::size_t k) const { return std::min(n - 1 - k, w - 1 - info[k].lead); }
   // Whether row r takes part in step k (its first column is at most k).
   bool active(std::size_t r, std::size_t k) const { return r - info[r].lead <= k; }
+  // Whether step k is tridiagonal: row k + 1, whose first column is k, is the one row under
+  // row k that the step touches (so it is final after it), and row k of U reaches two columns
+  // right of the diagonal. The natural cubic's interior is a run of such steps.
+  bool tridiagonal(std::size_t k) const {
+    return k + 2 < n && info[k + 1].lead == 1 && info[k + 2].lead <= 1 && right(k) == 2;
+  }
 };
 
 // max over rows [first, last) of z_r 2^(e_r), z = |M^-1| 1 (A = M^-1 U, M = L_{n-1} P_{n-1}
@@ -74,6 +80,25 @@ class InverseBound {
       const std::size_t r = pending_ - 1;
       if (r >= rows_.first && r < rows_.last) worst_ = std::max(worst_, z(r) * power_of_two(f_.info[r].exponent));
     }
+  }
+  // Steps k = high down to low, each tridiagonal (see BandedFactors) and each followed by
+  // also(k): what step() does there, z_{k+1} carried in a register rather than the ring.
+  template <typename Also>
+  [[gnu::always_inline]] void tridiagonal_steps(std::size_t high, std::size_t low, Also&& also) {
+    double next = z(high + 1);
+    for (std::size_t k = high + 1; k-- > low;) {
+      double here = 1.0;
+      next += std::abs(f_.lower(k, 1));
+      if (f_.info[k].pivot != 0) std::swap(here, next);
+      if (k + 1 >= rows_.first && k + 1 < rows_.last) {  // row k + 1 is final
+        worst_ = std::max(worst_, next * power_of_two(f_.info[k + 1].exponent));
+      }
+      next = here;
+      also(k);
+    }
+    z(low) = next;
+    last_ = low + 1;
+    pending_ = low + 1;
   }
   // After step 0.
   double worst() const { return worst_; }
@@ -134,14 +159,14 @@ struct Substitution {
   void back() const {
     const std::size_t c = columns();
     for (std::size_t k = f.n; k-- > 0;) {
+      if (c == 1 && f.tridiagonal(k)) {
+        k = back_tridiagonal(k);
+        continue;
+      }
       const double* u = f.upper(k);
       const std::size_t right = f.right(k);
       if (bound != nullptr) bound->step(k);
       double* bk = b + k * c;
-      if (c == 1 && right == 2) {  // the natural cubic's interior, unrolled
-        bk[0] = (bk[0] - u[2] * b[k + 2] - u[1] * b[k + 1]) * u[0];
-        continue;
-      }
       for (std::size_t j = 0; j < c; ++j) {
         double sum = bk[j];
         for (std::size_t o = right; o >= 2; --o) sum -= u[o] * b[(k + o) * c + j];
@@ -149,6 +174,27 @@ struct Substitution {
         bk[j] = sum * u[0];
       }
     }
+  }
+
+  // Back substitution's steps k, k - 1, ... while they are tridiagonal, for one column: x_{k+1}
+  // and x_{k+2} carried in registers. Returns the last step taken.
+  std::size_t back_tridiagonal(std::size_t k) const {
+    std::size_t low = k;
+    while (low > 0 && f.tridiagonal(low - 1)) --low;
+    double x1 = b[k + 1], x2 = b[k + 2];
+    auto step = [&](std::size_t j) __attribute__((always_inline)) {
+      const double* u = f.upper(j);
+      const double x = (b[j] - u[2] * x2 - u[1] * x1) * u[0];
+      b[j] = x;
+      x2 = x1;
+      x1 = x;
+    };
+    if (bound != nullptr) {
+      bound->tridiagonal_steps(k, low, step);  // one pass over the factors for both
+    } else {
+      for (std::size_t j = k + 1; j-- > low;) step(j);
+    }
+    return low;
   }
 };
 
@@ -214,7 +260,7 @@ void BandedLU::factor(Rows& rows, Substitution* substitution) {
   // entry lands in [0.5, 1); derivative rows of close knots are large without it), just
   // before the first step that uses it, while it is in cache.
   const std::size_t columns = substitution != nullptr ? substitution->columns() : 0;
-  auto build = [&](std::size_t r) {
+  auto build = [&](std::size_t r) __attribute__((always_inline)) {
     double* row = data + r * w;
     double* rhs = substitution != nullptr ? substitution->b + r * columns : nullptr;
     rows.fill(r, std::span<double>(row, w), std::span<double>(rhs, columns));
@@ -243,6 +289,10 @@ void BandedLU::factor(Rows& rows, Substitution* substitution) {
     const std::size_t right = f.right(k);
     // The interior of interpolation systems repeats one shape (natural cubic: one row below,
     // two columns right; quintic: two and four): unrolled for those.
+    if (f.tridiagonal(k)) {
+      k = eliminate_tridiagonal(k, built, build, substitution, negligible, growth) - 1;
+      continue;
+    }
     if (below == 1 && right == 2) {
       eliminate<1, 2>(k, 1, 2, negligible, growth);
     } else if (below == 2 && right == 4) {
@@ -255,6 +305,49 @@ void BandedLU::factor(Rows& rows, Substitution* substitution) {
   }
   growth_ = growth;
   if (substitution != nullptr) substitution->back();
+}
+
+template <typename Build, typename Substitution>
+std::size_t BandedLU::eliminate_tridiagonal(std::size_t k, std::size_t& built, Build& build, Substitution* substitution,
+                                            double negligible, double& growth) {
+  const std::size_t n = size_;
+  const detail::BandedFactors f = factors();
+  std::size_t end = k + 1;  // steps k .. end - 1 are tridiagonal
+  while (f.tridiagonal(end)) ++end;
+  double* u = data_.data() + k * width_ + info_[k].lead;  // u[o] = A(k, k + o)
+  double u0 = u[0], u1 = u[1], u2 = u[2];
+  for (;; ++k) {
+    double* below = data_.data() + (k + 1) * width_;  // [o] = A(k + 1, k + o): row k + 1's lead is 1
+    double b0 = below[0], b1 = below[1], b2 = below[2];
+    const bool swap = std::abs(b0) > std::abs(u0);
+    if (swap) [[unlikely]] {
+      std::swap(u0, b0);
+      std::swap(u1, b1);
+      std::swap(u2, b2);
+    }
+    if (!(std::abs(u0) > negligible)) throw singular_error(k, n);
+    info_[k].pivot = swap ? 1 : 0;
+    const double inverse = 1.0 / u0;
+    growth = std::max({growth, std::abs(u0), std::abs(u1), std::abs(u2)});
+    const double l = b0 * inverse;
+    if (l != 0.0) {
+      b1 -= l * u1;
+      b2 -= l * u2;
+    }
+    u[0] = inverse;
+    u[1] = u1;
+    u[2] = u2;
+    below[0] = l;
+    below[1] = b1;
+    below[2] = b2;
+    if (substitution != nullptr) substitution->forward_step(k, k + 2);
+    if (built < n) build(built++);
+    if (k + 1 == end) return end;
+    u = below + 1;
+    u0 = b1;
+    u1 = b2;
+    u2 = u[2];
+  }
 }
 
 template <std::size_t FixedBelow, std::size_t FixedRight>
