@@ -13,6 +13,7 @@ add_library(bspline_core
   src/interpolate.cpp
   src/knot_insertion.cpp
   src/knots.cpp
+  src/point_bases.cpp
   src/reciprocal_table.cpp
   src/spline.cpp
   src/validate_points.cpp

@@ -17,7 +17,7 @@
 #include "bspline/error.hpp"
 #include "bspline/interpolate.hpp"
 #include "bspline/knots.hpp"
-#include "reciprocal_table.hpp"
+#include "point_bases.hpp"
 #include "validate_points.hpp"
 
 namespace bspline::collocation {
@@ -240,36 +240,30 @@ template <int Degree>
 class OpenRows {
  public:
   OpenRows(const Problem& problem, std::span<const double> knots)
-      : problem_(problem), knots_(knots), columns_(problem) {}
+      : problem_(problem),
+        knots_(knots),
+        columns_(problem),
+        left_rows_(problem.left.size()),
+        intervals_(problem.intervals()) {}
 
   std::size_t size() const { return problem_.size(); }
   ColumnRange columns(std::size_t r) const { return columns_(r); }
   // Inlined into the elimination loop, like its steps (see BandedLU::eliminate).
   [[gnu::always_inline]] void fill(std::size_t r, std::span<double> entries, std::span<double> rhs) {
-    const std::size_t i = r - problem_.left.size();
-    if (r < problem_.left.size() || i >= problem_.intervals()) [[unlikely]] {
+    const std::size_t i = r - left_rows_;
+    if (r < left_rows_ || i >= intervals_) [[unlikely]] {
       fill_end_row(r, entries, rhs);
       return;
     }
     // Point row i < m, the bulk: span i + n, t_i its first knot, where N_{i+n} vanishes.
+    // (Element by element, here and below: std::copy_n of a few doubles is a call to memmove.)
     const std::size_t n = degree();
-    const std::size_t m = problem_.intervals();
-    const auto levels = reciprocals_.levels(knots_, static_cast<int>(n), i + n, m - 1 + n);
-    const std::size_t offset = columns_.point_offset(i);
-    // Straight into the row's slots where N_{i+n}'s (zero) slot exists: a copy through a
-    // local array would store values one by one and load them in pairs, which stalls.
-    std::array<double, max_degree + 1> N;
-    const bool direct = offset + n < entries.size();
-    const std::span<double> out = direct ? entries.subspan(offset, n + 1) : std::span<double>(N);
-    basis_functions_with<Degree>(knots_, static_cast<int>(n), i + n, levels, problem_.points.t[i], 0, out);
-    if (out[n] != 0.0) throw overflow_error(r, problem_.points.t[i]);  // NaN: the basis broke down
-    if (!direct) std::copy_n(N.data(), n, entries.data() + offset);
-    const double* value = problem_.points.values.data() + i * problem_.points.dimension;
-    if (rhs.size() == 1) {
-      rhs[0] = value[0];  // not a call to memmove
-    } else {
-      std::copy_n(value, rhs.size(), rhs.data());
-    }
+    const double* basis = bases_.row(knots_, problem_.points.t, static_cast<int>(n), i, intervals_ - 1);
+    if (basis[n] != 0.0) throw overflow_error(r, problem_.points.t[i]);  // NaN: the basis broke down
+    double* row = entries.data() + columns_.point_offset(i);
+    for (std::size_t q = 0; q < n; ++q) row[q] = basis[q];
+    const double* value = problem_.points.values.data() + i * rhs.size();
+    for (std::size_t k = 0; k < rhs.size(); ++k) rhs[k] = value[k];
   }
 
  private:
@@ -303,7 +297,8 @@ class OpenRows {
   const Problem& problem_;
   std::span<const double> knots_;
   OpenRowColumns columns_;
-  ReciprocalTable<Degree> reciprocals_;  // the point rows but the last
+  std::size_t left_rows_, intervals_;
+  PointRowBases<Degree> bases_;  // the point rows but the last
 };
 
 // The whole system, assembled (periodic systems are solved from it; open ones only for tests).

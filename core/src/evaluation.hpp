@@ -31,10 +31,8 @@ struct Job {
   std::size_t intervals;
 };
 
-// Samples evaluated side by side: one SIMD vector of doubles (AVX2's width; two SSE2 registers on
-// the baseline build). A run's blocks share one knot span; evaluate_blocks' may straddle two.
-constexpr std::size_t block_lanes = 4;
-using Block = double __attribute__((vector_size(block_lanes * sizeof(double))));
+// Samples are evaluated side by side in Blocks (vector_clones.hpp). A run's blocks share one
+// knot span; evaluate_blocks' may straddle two.
 
 // The last step of every block: value[l * d + k] = sum_r coefficient(r * d + k) N[r] lane l's,
 // for lanes l < lanes (one vector store where FixedDimension is 1 and the block is whole).

@@ -24,6 +24,8 @@ void reciprocal_differences(const double* lambda, std::size_t count, std::size_t
 template <int Degree>
 class ReciprocalTable {
  public:
+  static constexpr std::size_t block = 64;  // spans a refill holds
+
   // Level p's reciprocals for span j (see basis_functions_with), j <= last_span; refills the
   // table when j is outside it.
   auto levels(std::span<const double> knots, int degree, std::size_t j, std::size_t last_span) {
@@ -45,7 +47,6 @@ class ReciprocalTable {
   }
 
  private:
-  static constexpr std::size_t block = 64;
   static constexpr std::size_t stride = block + max_degree;
 
   // Row p-1, entry q: 1 / (l_{i+p} - l_i) for i = first - n + 1 + q, the spans first .. end-1.

@@ -9,3 +9,15 @@
 #else
 #define BSPLINE_VECTOR_CLONES
 #endif
+
+#include <cstddef>
+
+namespace bspline {
+
+// Values side by side, one per lane: one SIMD vector of doubles (AVX2's width; two SSE2
+// registers on the baseline build). The loops over Blocks give each lane the arithmetic of one
+// double, so the bits of the scalar path.
+constexpr std::size_t block_lanes = 4;
+using Block = double __attribute__((vector_size(block_lanes * sizeof(double))));
+
+}  // namespace bspline
