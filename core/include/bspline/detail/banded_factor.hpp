@@ -287,8 +287,9 @@ void BandedLU::factor(Rows& rows, Substitution* substitution) {
     while (built < active_end) build(built++);
     const std::size_t below = active_end - 1 - k;
     const std::size_t right = f.right(k);
-    // The interior of interpolation systems repeats one shape (natural cubic: one row below,
-    // two columns right; quintic: two and four): unrolled for those.
+    // The interior of interpolation systems repeats one shape: the natural cubic's is a run of
+    // tridiagonal steps, taken together; others (one row below and two columns right elsewhere;
+    // the quintic's two and four) are unrolled.
     if (f.tridiagonal(k)) {
       k = eliminate_tridiagonal(k, built, build, substitution, negligible, growth) - 1;
       continue;
