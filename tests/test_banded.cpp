@@ -142,12 +142,13 @@ struct ProfileRows {
   std::vector<double> dense;  // the same matrix, row-major, as the oracle sees it
   std::vector<double> rhs;    // `rhs_columns` values a row
   std::size_t rhs_columns;
+  std::size_t ends = 4;  // the first two and last two rows span ends + 1 columns (2: tridiagonal)
 
   std::size_t size() const { return n; }
   ColumnRange columns_of(std::size_t r) const {
-    if (r < 2) return {0, 4};
-    if (r + 2 >= n) return {n - 5, n - 1};
-    return {std::min(r - 1, n - 5), r + 1};  // first columns never decrease
+    if (r < 2) return {0, ends};
+    if (r + 2 >= n) return {n - 1 - ends, n - 1};
+    return {std::min(r - 1, n - 1 - ends), r + 1};  // first columns never decrease
   }
   ColumnRange columns(std::size_t r) const { return columns_of(r); }
   void fill(std::size_t r, std::span<double> entries, std::span<double> b) const {
@@ -157,8 +158,8 @@ struct ProfileRows {
   }
 };
 
-ProfileRows profile_rows(std::size_t n, std::size_t columns, unsigned seed) {
-  ProfileRows rows{n, std::vector<double>(n * n, 0.0), oracle::random_values(n * columns, seed + 1), columns};
+ProfileRows profile_rows(std::size_t n, std::size_t columns, unsigned seed, std::size_t ends = 4) {
+  ProfileRows rows{n, std::vector<double>(n * n, 0.0), oracle::random_values(n * columns, seed + 1), columns, ends};
   const std::vector<double> values = oracle::random_values(n * n, seed);
   for (std::size_t r = 0; r < n; ++r) {
     const ColumnRange range = rows.columns_of(r);
@@ -197,5 +198,44 @@ TEST(Banded, RowsBuiltOnDemandMatchDenseElimination) {
         }
       }
     }
+  }
+}
+
+TEST(Banded, TridiagonalInteriorPivotsAndRefusesDependentRows) {
+  // Tridiagonal ends make the profile's interior a run of tridiagonal steps (the natural
+  // cubic's shape: one row below, two columns right in four slots a row), taken
+  // together: where a zero on the diagonal forces a row swap inside the run, the
+  // solution, its bound and a second solve still agree with the dense oracle and the general
+  // steps; two dependent rows inside it make it singular.
+  const std::size_t n = 60;
+  for (std::size_t columns : {1u, 2u}) {
+    ProfileRows rows = profile_rows(n, columns, 5u + static_cast<unsigned>(columns), 2);
+    for (std::size_t r : {9u, 30u, 41u}) {  // a zero pivot unless step r swaps rows r and r + 1
+      rows.dense[r * n + r - 1] = 0.0;
+      rows.dense[r * n + r] = 0.0;
+    }
+    const std::vector<double> reference = oracle::dense_solve(rows.dense, rows.rhs, n, columns);
+    std::vector<double> x(n * columns);
+    const BandedLU lu = BandedLU::from_rows(rows, x, columns, {1, n - 1});
+    for (std::size_t i = 0; i < x.size(); ++i)
+      EXPECT_NEAR(x[i], reference[i], 1e-11 * (1 + std::abs(reference[i]))) << i;
+    ProfileRows copy = rows;
+    EXPECT_EQ(lu.residual_scale(1, n - 1), BandedLU::from_rows(copy).residual_scale(1, n - 1));
+    std::vector<double> again = rows.rhs;
+    lu.solve(again, columns);
+    EXPECT_EQ(again, x);
+  }
+  // Rows 20 and 21 the same up to a power of two (columns 20 and 21 only): a zero pivot.
+  ProfileRows rows = profile_rows(n, 1, 11u, 2);
+  rows.dense[20 * n + 19] = 0.0;
+  rows.dense[21 * n + 22] = 0.0;
+  for (std::size_t c : {20u, 21u}) rows.dense[21 * n + c] = 2.0 * rows.dense[20 * n + c];
+  std::vector<double> x(n);
+  try {
+    BandedLU::from_rows(rows, x, 1, {1, n - 1});
+    FAIL() << "expected a singular error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::numerical);
+    EXPECT_NE(std::string(e.what()).find("singular"), std::string::npos) << e.what();
   }
 }
