@@ -1,7 +1,8 @@
 // Internal: BSPLINE_VECTOR_CLONES compiles a function for the widest vectors the processor has
 // (AVX-512, AVX2 or the baseline, chosen at load time). Only for loops whose every operation is
 // exact or correctly rounded (comparisons, maxima, divisions), so every width gives the same
-// results.
+// results. And Block, the vector of doubles such loops compute with where GCC's own
+// vectorization does not reach (a basis triangle per lane).
 #pragma once
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
