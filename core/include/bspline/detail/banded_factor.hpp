@@ -7,6 +7,10 @@
 // since first columns do not decrease), and the pivot row's fill reaches at most the last
 // column of any active row, so width = max over k of (that envelope - first(k) + 1) holds
 // every entry the elimination produces, and a row swap never leaves either row's slots.
+//
+// A run of tridiagonal steps (BandedFactors::tridiagonal: the natural cubic's interior) has
+// loops of its own, eliminate_tridiagonal and back_tridiagonal, which keep the values that pass
+// from step to step in registers; the arithmetic, and so every bit, is the general steps'.
 #pragma once
 
 #include <algorithm>
