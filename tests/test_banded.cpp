@@ -239,3 +239,43 @@ TEST(Banded, TridiagonalInteriorPivotsAndRefusesDependentRows) {
     EXPECT_NE(std::string(e.what()).find("singular"), std::string::npos) << e.what();
   }
 }
+
+namespace {
+// Rows with the given column ranges, entries from a dense matrix (the oracle's).
+struct ListedRows {
+  std::vector<ColumnRange> ranges;
+  std::vector<double> dense, rhs;
+
+  std::size_t size() const { return ranges.size(); }
+  ColumnRange columns(std::size_t r) const { return ranges[r]; }
+  void fill(std::size_t r, std::span<double> entries, std::span<double> b) const {
+    for (std::size_t c = ranges[r].first; c <= ranges[r].last; ++c)
+      entries[c - ranges[r].first] = dense[r * size() + c];
+    if (!b.empty()) b[0] = rhs[r];
+  }
+};
+}  // namespace
+
+TEST(Banded, BoundOfRunsThatReachARowStartingOnItsOwnColumn) {
+  // Two 2-row blocks and a last row: columns {0..2, 0..2, 2..4, 2..4, 4}, three slots a row.
+  // Steps 0 and 2 are tridiagonal, and rows 0 and 2 (first columns 0 and 2) become final at
+  // their own steps, at the ends of the runs; row 0's entries are large, so that its weight
+  // 2^e_0 makes it the bound's largest term. The bound that rides along the solve equals the
+  // general steps' over the same factors.
+  const std::size_t n = 5;
+  ListedRows rows{
+      {{0, 2}, {0, 2}, {2, 4}, {2, 4}, {4, 4}}, std::vector<double>(n * n, 0.0), oracle::random_values(n, 3)};
+  const std::vector<double> values = oracle::random_values(n * n, 4);
+  for (std::size_t r = 0; r < n; ++r) {
+    for (std::size_t c = rows.ranges[r].first; c <= rows.ranges[r].last; ++c) rows.dense[r * n + c] = values[r * n + c];
+    rows.dense[r * n + r] += 1.0;
+  }
+  for (std::size_t c = 0; c <= 2; ++c) rows.dense[c] *= 1e6;
+  rows.rhs[0] *= 1e6;
+  const std::vector<double> reference = oracle::dense_solve(rows.dense, rows.rhs, n, 1);
+  std::vector<double> x(n);
+  const BandedLU lu = BandedLU::from_rows(rows, x, 1, {0, n});
+  for (std::size_t i = 0; i < n; ++i) EXPECT_NEAR(x[i], reference[i], 1e-12 * (1 + std::abs(reference[i]))) << i;
+  ListedRows copy = rows;
+  EXPECT_EQ(lu.residual_scale(0, n), BandedLU::from_rows(copy).residual_scale(0, n));
+}

@@ -80,10 +80,7 @@ class InverseBound {
     for (std::size_t i = 1; k + i <= last_; ++i) z(k + i) += std::abs(f_.lower(k, i));
     const std::size_t p = k + f_.info[k].pivot;
     if (p != k) std::swap(z(k), z(p));
-    for (; pending_ > k && pending_ - 1 - f_.info[pending_ - 1].lead >= k; --pending_) {
-      const std::size_t r = pending_ - 1;
-      if (r >= rows_.first && r < rows_.last) worst_ = std::max(worst_, z(r) * power_of_two(f_.info[r].exponent));
-    }
+    finalize(k);
   }
   // Steps k = high down to low, each tridiagonal (see BandedFactors) and each followed by
   // also(k): what step() does there, z_{k+1} carried in a register rather than the ring.
@@ -103,12 +100,20 @@ class InverseBound {
     z(low) = next;
     last_ = low + 1;
     pending_ = low + 1;
+    finalize(low);  // row `low` itself, where its first column is low (inside the run none is)
   }
   // After step 0.
   double worst() const { return worst_; }
 
  private:
   double& z(std::size_t r) { return ring_[r & (ring_.size() - 1)]; }
+  // The rows that step k makes final (those whose first column is k or more), into worst_.
+  void finalize(std::size_t k) {
+    for (; pending_ > k && pending_ - 1 - f_.info[pending_ - 1].lead >= k; --pending_) {
+      const std::size_t r = pending_ - 1;
+      if (r >= rows_.first && r < rows_.last) worst_ = std::max(worst_, z(r) * power_of_two(f_.info[r].exponent));
+    }
+  }
 
   BandedFactors f_;
   BandedLU::RowRange rows_;
