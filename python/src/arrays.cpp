@@ -1,11 +1,11 @@
 #include "arrays.hpp"
 
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <new>
 #include <numeric>
+
+#include "bspline/detail/memory.hpp"
 
 namespace bspline::python {
 
@@ -57,10 +57,10 @@ std::string shape_text(const std::vector<py::ssize_t>& shape) {
   return text + (shape.size() == 1 ? ",)" : ")");
 }
 
-// Large arrays in whole transparent huge pages: the first write to 40 MB of fresh 4 KiB pages
-// takes 10,000 page faults (about 10 ms on the project's VM, a quarter of what 1e7 float32
-// samples take to compute), to 2 MiB pages 20 (about 3 ms). Linux only advises; elsewhere, or
-// where huge pages are off, the array is an ordinary aligned one.
+// Large arrays in whole transparent huge pages: the first write to fresh memory faults once a
+// page, 512 times less often in 2 MiB pages than in 4 KiB ones, and for a fast evaluation those
+// faults are a large part of the call. The core's advice, as the Vulkan library's mapped
+// buffers take it: where huge pages are off, an ordinary aligned array.
 constexpr std::size_t huge_page = std::size_t{2} << 20;
 constexpr std::size_t huge_enough = std::size_t{8} << 20;
 
@@ -68,9 +68,7 @@ py::array huge_page_array(const py::dtype& dtype, const std::vector<py::ssize_t>
   const std::size_t rounded = (bytes + huge_page - 1) / huge_page * huge_page;
   void* data = std::aligned_alloc(huge_page, rounded);
   if (data == nullptr) throw std::bad_alloc();
-#ifdef MADV_HUGEPAGE
-  madvise(data, rounded, MADV_HUGEPAGE);  // advice only: its failure changes nothing
-#endif
+  detail::advise_huge_pages(data, rounded);
   const py::capsule owner(data, [](void* memory) { std::free(memory); });
   return py::array(dtype, shape, {}, data, owner);
 }
