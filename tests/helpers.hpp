@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "bspline/boundary.hpp"
@@ -28,6 +29,18 @@ inline std::vector<int> sweep_degrees(int first, int last) {
     if (!sanitizer_build || degree == first || degree == last || degree % 3 == 0) degrees.push_back(degree);
   }
   return degrees;
+}
+
+// The degrees first..last that sweep_degrees leaves out, as text ("2, 4, 5"; empty outside the
+// sanitizer build), for the sweeps' printed notes.
+inline std::string degrees_left_out(int first, int last) {
+  const std::vector<int> taken = sweep_degrees(first, last);
+  std::string text;
+  for (int degree = first; degree <= last; ++degree) {
+    if (std::find(taken.begin(), taken.end(), degree) != taken.end()) continue;
+    text += (text.empty() ? "" : ", ") + std::to_string(degree);
+  }
+  return text;
 }
 
 // The values with the last point set to the first: p_m = p_0, as periodic problems need.

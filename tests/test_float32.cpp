@@ -322,12 +322,15 @@ Measured measure(const Context& context, int first_degree, int last_degree, cons
   return measured;
 }
 
-void print(const char* what, const Measured& measured) {
+void print(int first_degree, int last_degree, const Measured& measured) {
+  const std::string left_out = helpers::sanitizer_build ? "; sanitizer build: the long domains and degrees " +
+                                                              helpers::degrees_left_out(first_degree, last_degree) +
+                                                              " are the normal build's"
+                                                        : "";
   std::printf(
-      "[ measured ] float32 against the exact spline, %s: worst %.3g of max |f^(k)| (%d jobs refused, "
+      "[ measured ] float32 against the exact spline, degrees %d..%d: worst %.3g of max |f^(k)| (%d jobs refused, "
       "values past 1e30%s);",
-      what, measured.worst, measured.refused,
-      helpers::sanitizer_build ? "; sanitizer build: the long domains and degrees 2, 4, 5, 10, 11, 13, 14 are the normal build's" : "");
+      first_degree, last_degree, measured.worst, measured.refused, left_out.c_str());
   for (const auto& [name, worst] : measured.by_domain) std::printf(" %s %.3g,", name.c_str(), worst);
   std::printf("\n");
 }
@@ -336,12 +339,12 @@ void print(const char* what, const Measured& measured) {
 
 TEST_F(Vulkan, Float32KeepsItsDigitsUpToDegree7) {
   const Measured measured = measure(*context_, 1, 7, {1, 2, 3, 4}, false, 2e-6);
-  print("degrees 1..7", measured);
+  print(1, 7, measured);
   EXPECT_LE(measured.worst, 2e-6);
 }
 
 TEST_F(Vulkan, Float32KeepsItsDigitsForDegrees8To15) {
   const Measured measured = measure(*context_, 8, 15, {1, 3}, true, 2e-5);
-  print("degrees 8..15", measured);
+  print(8, 15, measured);
   EXPECT_LE(measured.worst, 2e-5);
 }

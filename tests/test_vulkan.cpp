@@ -140,10 +140,14 @@ TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
   }
   EXPECT_LE(worst64, 1e-12);
   EXPECT_LE(worst32, 2e-6);
+  const std::string left_out =
+      helpers::sanitizer_build
+          ? "; sanitizer build: d = 2, 3 and degrees " + helpers::degrees_left_out(1, 7) + " are the normal build's"
+          : "";
   std::printf(
       "[ measured ] max relative difference to the CPU: float64 %.3g; float32 %.3g of max |f^(k)| against the exact "
       "spline (orders 0..2, inside and up to two intervals past the ends)%s\n",
-      worst64, worst32, helpers::sanitizer_build ? "; sanitizer build: d = 1 and 4, degrees 1, 3, 6, 7 only" : "");
+      worst64, worst32, left_out.c_str());
 }
 
 TEST_F(Vulkan, UniformSamplesMatchTheCpuGrid) {
