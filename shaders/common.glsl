@@ -33,6 +33,11 @@ uint first_sample_of_invocation(int run, int lanes) {
 }
 
 layout(std430, binding = BSPLINE_BINDING_KNOTS) readonly buffer Knots { KNOT knots[]; };
+#ifndef BSPLINE_FLOAT64
+// float32's knot buffer as halves of records: record i's pair at 2i, its width and remainder at
+// 2i + 1, which lavapipe loads as two floats (from a vec4 record it would load all four).
+layout(std430, binding = BSPLINE_BINDING_KNOTS) readonly buffer KnotHalves { vec2 knot_halves[]; };
+#endif
 layout(std430, binding = BSPLINE_BINDING_COEFFICIENTS) readonly buffer Coefficients { REAL coefficients[]; };
 layout(std430, binding = BSPLINE_BINDING_POSITIONS) readonly buffer Positions { POINT positions[]; };
 layout(std430, binding = BSPLINE_BINDING_VALUES) writeonly buffer Values { REAL values[]; };

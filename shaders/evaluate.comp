@@ -192,17 +192,25 @@ REAL tangent_sum(int n, int d, int k, REAL T[BASIS]) {
 bool near_an_end(REAL x, uint j, uint first_span, uint last_span) {
   return (j == first_span && x < span_width * REAL(0.5)) || (j == last_span && x > span_width * REAL(0.5));
 }
-REAL end_piece(CurveRecord curve, REAL x, uint j, uint last_span, int n, int d, int k, out REAL slope) {
+// The Taylor coefficients of end span j's piece (the left end's, or at the last span the
+// right's), read once for the span's samples: taylor[i * d + k], order i of component k.
+REAL taylor[COEFFICIENTS];
+void load_end_piece(CurveRecord curve, uint j, uint last_span, int n, int d) {
+  const uint base = curve.end_base + (j == last_span ? uint((n + 1) * d) : 0u);
+  for (int k = 0; k < COEFFICIENTS; ++k) {
+    if (k < (n + 1) * d) taylor[k] = coefficients[base + uint(k)];
+  }
+}
+REAL end_piece(REAL x, uint j, uint last_span, int n, int d, int k, out REAL slope) {
   const bool right = j == last_span;
   precise REAL s = (right ? x - span_width : x) / span_width;
-  const uint base = curve.end_base + (right ? uint((n + 1) * d) : 0u) + uint(k);
   precise REAL value = REAL(0);
   precise REAL derivative = REAL(0);
   for (int q = 0; q <= MAX_DEGREE; ++q) {
     const int i = MAX_DEGREE - q;
     if (i > n) continue;
     derivative = derivative * s + value;
-    value = value * s + coefficients[base + uint(i * d)];
+    value = value * s + taylor[i * d + k];
   }
   slope = derivative / span_width;
   return value;
@@ -231,7 +239,7 @@ void write_sample(CurveRecord curve, uint g, REAL x, bool outside, uint j, uint 
     }
     REAL tangent = TANGENTS != 0 ? tangent_sum(n, d, k, T) : REAL(0);
 #ifndef BSPLINE_FLOAT64
-    if (beyond) sum = end_piece(curve, x, j, last_span, n, d, k, tangent);
+    if (beyond) sum = end_piece(x, j, last_span, n, d, k, tangent);
 #endif
     values[out_base + uint(k)] = outside ? not_a_number() : (DERIVATIVE > n ? REAL(0) : sum);
     if (TANGENTS != 0) values[tangent_out + uint(k)] = outside ? not_a_number() : tangent;
@@ -310,6 +318,9 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
       // masked for the lanes that do not need it, and the span loop is where sorted samples
       // spend their time.
       const bool end_span = TAYLOR_ENDS && (j == first_span || j == last_span);
+#ifndef BSPLINE_FLOAT64
+      if (end_span) load_end_piece(curve, j, last_span, n, d);
+#endif
       for (bool more = end_span; more;) {
         write_sample(curve, g, x, outside, j, first_span, last_span, n, d, target_base, true);
         more = next_in_span(curve, first_sample, j, last_span, n, run_end, s, g, x, outside, unplaced, run_done);
@@ -337,7 +348,7 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
         const bool into_an_end = TAYLOR_ENDS && j + 1u == last_span;
         if (run_done || j == last_span || into_an_end || !(x >= span_end(n)) || walked == WALK) break;
         ++walked;
-        follow_frame(curve, j);
+        follow_frame(remainders[0]);
         ++j;
         next_span(curve, j, n, d);
         cached_span = j;

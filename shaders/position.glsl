@@ -84,7 +84,7 @@ REAL block_position(CurveRecord curve, uint g) {
 // The cache moves on from span j, and sample g in its new span: t does not move (float32's
 // frame does).
 void split_step(CurveRecord curve) {}
-void follow_frame(CurveRecord curve, uint j) {}
+void follow_frame(REAL remainder) {}
 REAL rebase(CurveRecord curve, uint g, uint j, REAL x, inout bool outside) { return x; }
 REAL stepped_position(CurveRecord curve, uint g, uint j, REAL x, inout bool outside) { return x; }
 
@@ -181,10 +181,10 @@ REAL place_in_span(CurveRecord curve, uint g, uint j, vec2 t, bool moved) {
   return u.x;
 }
 
-// The cache leaves span j for span j + 1: the anchor's position moves into the new frame, less
-// span j's width (as a pair: the host's float and its remainder), before next_span.
-void follow_frame(CurveRecord curve, uint j) {
-  const vec2 moved = pair_sum(vec2(anchor_position, anchor_low), -vec2(span_width, knots[curve.knot_base + j].w));
+// The cache leaves its span for the next: the anchor's position moves into the new frame, less
+// the span's width as a pair (span_width and its remainder, as the caller has it cached).
+void follow_frame(REAL remainder) {
+  const vec2 moved = pair_sum(vec2(anchor_position, anchor_low), -vec2(span_width, remainder));
   anchor_position = moved.x;
   anchor_low = moved.y;
 }

@@ -66,18 +66,24 @@ uint find_span(POINT t, uint hint, uint base, uint first, uint last) {
 // What a span's samples share, cached: its knots lambda[k] = l_{j-n+1+k}, k = 0..2n-1
 // (lambda[n-1] is l_j; float32: l_{j-n+1+k} - l_j), its n+1 coefficients of d components, and
 // the reciprocals inverse[p(p-1)/2 + r] = 1 / (l_{j+r+1} - l_{j+r+1-p}). float32 also keeps
-// the pair of l_j, the widths around it (widths[k] = l_{j-n+2+k} - l_{j-n+1+k}, from which its
-// frame's knots are summed), and with TANGENTS the n coefficients of f'. Each invocation's own
-// (private) variables, which load_span fills and next_span moves on in place.
+// the widths around l_j (widths[k] = l_{j-n+2+k} - l_{j-n+1+k}, from which its frame's knots are
+// summed; degree 0: widths[0], the span's own), the remainders of those from l_j on
+// (remainders[i] of widths[q - 1 + i], q = max(n, 1): the host's double width less the float,
+// by which the anchor moves from frame to frame) and that of the width before them
+// (left_remainder), and with TANGENTS the n coefficients of f'. Each invocation's own (private)
+// variables, which load_span fills and next_span moves on in place.
 const int RECIPROCALS = MAX_DEGREE * (MAX_DEGREE + 1) / 2;
 const int LAMBDAS = 2 * MAX_DEGREE;
 const int COEFFICIENTS = (MAX_DEGREE + 1) * MAX_DIMENSION;
 const int INVERSES = RECIPROCALS > 0 ? RECIPROCALS : 1;
 const int WIDTHS = 2 * MAX_DEGREE - 1;
+const int REMAINDERS = MAX_DEGREE;
 const int BASIS = MAX_DEGREE + 1;  // the nonzero basis functions at most
 REAL lambda[LAMBDAS];
 REAL c[COEFFICIENTS];
 REAL inverse[INVERSES];
+REAL remainders[REMAINDERS];  // (float64 leaves these two unused)
+REAL left_remainder;
 #ifndef BSPLINE_FLOAT64
 REAL span_width;  // l_{j+1} - l_j
 REAL span_reach;  // where the cached spans end in the frame: span_width (with _next: l_{j+2} - l_j)
@@ -85,13 +91,13 @@ REAL widths[WIDTHS];
 REAL c_tangent[COEFFICIENTS];
 #endif
 #ifdef BSPLINE_VEC4_BLOCKS
-// VEC4_BLOCKS: the same for the span after the cached one (j + 1). (d = 1, no tangents.)
+// VEC4_BLOCKS: the same for the span after the cached one (j + 1), but for the widths and
+// remainders, which follow the spans the blocks step (vec4_blocks.glsl). (d = 1, no tangents.)
 REAL lambda_next[LAMBDAS];
 REAL c_next[COEFFICIENTS];
 REAL inverse_next[INVERSES];
 #ifndef BSPLINE_FLOAT64
 REAL span_width_next;
-REAL widths_next[WIDTHS];
 #endif
 #endif
 
@@ -108,9 +114,7 @@ REAL cached_knot(bool next, int k) { return lambda[k]; }
 REAL cached_coefficient(bool next, int k) { return c[k]; }
 REAL cached_inverse(bool next, int k) { return inverse[k]; }
 #endif
-REAL span_reciprocal(bool next, int n, int p, int r) {
-  return REAL(1) / (cached_knot(next, n + r) - cached_knot(next, n + r - p));
-}
+REAL span_reciprocal(int n, int p, int r) { return REAL(1) / (lambda[n + r] - lambda[n + r - p]); }
 
 #ifdef BSPLINE_FLOAT64
 // float64 caches 2q knots around span j, q = n (degree 0: q = 1, l_j and l_{j+1}, which only
@@ -137,10 +141,14 @@ void frame_knots(int n) {
     if (k >= 0) lambda[k] = lambda[k + 1] - widths[k];
   }
 }
-// Span j's width: the cached widths hold it, except at degree 0 (the derivative of order n, or
-// a zero spline above it), which caches none and reads the knot's.
-void set_span_width(CurveRecord curve, uint j, int n) {
-  span_width = n >= 1 ? widths[max(n - 1, 0)] : knots[curve.knot_base + j].z;
+// The widths float32 caches: q = max(n, 1) on each side of l_j less one (degree 0, the
+// derivative of order n or a zero spline above it, caches its span's own), the k-th from knot
+// record j - q + 1 + k; the span's width is widths[q - 1].
+int width_half(int n) { return max(n, 1); }
+// Knot record i's width and remainder (shaders/interface.h), as one load of two floats.
+vec2 width_record(CurveRecord curve, uint i) { return knot_halves[2u * (curve.knot_base + i) + 1u]; }
+void set_span_width(int n) {
+  span_width = widths[width_half(n) - 1];
   span_reach = span_width;
 }
 #endif
@@ -152,10 +160,18 @@ void load_span(CurveRecord curve, uint j, int n, int d) {
     if (k < 2 * cached_half(n)) lambda[k] = span_knot(curve, j, n, k);
   }
 #else
+  const int q = width_half(n);
   for (int k = 0; k < WIDTHS; ++k) {
-    if (k < 2 * n - 1) widths[k] = knots[curve.knot_base + j - uint(n) + 1u + uint(k)].z;
+    const uint i = j - uint(q) + 1u + uint(k);
+    if (k < q - 1) {  // before l_j: the width alone
+      widths[k] = knots[curve.knot_base + i].z;
+    } else if (k < 2 * q - 1) {
+      const vec2 record = width_record(curve, i);
+      widths[k] = record.x;
+      remainders[k - q + 1] = record.y;
+    }
   }
-  set_span_width(curve, j, n);
+  set_span_width(n);
   frame_knots(n);
   if (TANGENTS != 0) {
     const uint t_base = span_coefficients(curve.tangent_coefficient_base, j, n, d);
@@ -170,15 +186,15 @@ void load_span(CurveRecord curve, uint j, int n, int d) {
   }
   for (int p = 1; p <= MAX_DEGREE; ++p) {
     for (int r = 0; r < MAX_DEGREE; ++r) {
-      if (p <= n && r < p) inverse[p * (p - 1) / 2 + r] = span_reciprocal(false, n, p, r);
+      if (p <= n && r < p) inverse[p * (p - 1) / 2 + r] = span_reciprocal(n, p, r);
     }
   }
 }
 
 // Turns span j - 1's cache into span j's: what the two share moves down one place, and only
-// one knot (float32: one width, and the frame summed again), d coefficients and one reciprocal
-// per level are read or computed (by load_span's functions, so the same values). Sorted
-// samples take this step at every knot they pass, load_span only after a search.
+// one knot (float32: one width and its remainder, and the frame summed again), d coefficients
+// and one reciprocal per level are read or computed (by load_span's functions, so the same
+// values). Sorted samples take this step at every knot they pass, load_span only after a search.
 void next_span(CurveRecord curve, uint j, int n, int d) {
 #ifdef BSPLINE_FLOAT64
   for (int k = 0; k < 2 * MAX_DEGREE; ++k) {
@@ -189,14 +205,24 @@ void next_span(CurveRecord curve, uint j, int n, int d) {
     }
   }
 #else
+  const int q = width_half(n);
+  const vec2 record = width_record(curve, j + uint(q) - 1u);  // the width that enters, and its remainder
   for (int k = 0; k < WIDTHS; ++k) {
-    if (k < 2 * n - 2) {
+    if (k < 2 * q - 2) {
       widths[k] = widths[k + 1];
-    } else if (k == 2 * n - 2) {
-      widths[k] = knots[curve.knot_base + j - uint(n) + 1u + uint(k)].z;
+    } else if (k == 2 * q - 2) {
+      widths[k] = record.x;
     }
   }
-  set_span_width(curve, j, n);
+  left_remainder = remainders[0];
+  for (int i = 0; i < REMAINDERS; ++i) {
+    if (i < q - 1) {
+      remainders[i] = remainders[i + 1];
+    } else if (i == q - 1) {
+      remainders[i] = record.y;
+    }
+  }
+  set_span_width(n);
   frame_knots(n);
   if (TANGENTS != 0) {
     const uint t_base = span_coefficients(curve.tangent_coefficient_base, j, n, d);
@@ -224,7 +250,7 @@ void next_span(CurveRecord curve, uint j, int n, int d) {
       if (r < p - 1) {
         inverse[level + r] = inverse[level + r + 1];
       } else {
-        inverse[level + r] = span_reciprocal(false, n, p, r);
+        inverse[level + r] = span_reciprocal(n, p, r);
       }
     }
   }

@@ -12,14 +12,16 @@ uint whole_windows(uint team) {
   return team >= job.count ? 0u : min(uint(RUN / BLOCK), (job.count - team) / uint(BLOCK * LANES));
 }
 
-// The _next cache as a copy of the span cache (span j), or the span cache as a copy of _next.
-// Element by element: arrays sized by specialization constants cannot be assigned at once.
+// The _next cache as a copy of the span cache (span j), or the span cache as a copy of _next:
+// what their samples read. Element by element: arrays sized by specialization constants cannot
+// be assigned at once. (float32's widths and remainders are not the caches' but the stepping's:
+// after the first step they describe the _next cache's span, and left_remainder the span
+// cache's; the fewer values a step writes, the faster it is on lavapipe.)
 void copy_cache_to_next() {
   for (int k = 0; k < LAMBDAS; ++k) lambda_next[k] = lambda[k];
   for (int k = 0; k < COEFFICIENTS; ++k) c_next[k] = c[k];
   for (int k = 0; k < INVERSES; ++k) inverse_next[k] = inverse[k];
 #ifndef BSPLINE_FLOAT64
-  for (int k = 0; k < WIDTHS; ++k) widths_next[k] = widths[k];
   span_width_next = span_width;
 #endif
 }
@@ -28,7 +30,6 @@ void copy_next_to_cache() {
   for (int k = 0; k < COEFFICIENTS; ++k) c[k] = c_next[k];
   for (int k = 0; k < INVERSES; ++k) inverse[k] = inverse_next[k];
 #ifndef BSPLINE_FLOAT64
-  for (int k = 0; k < WIDTHS; ++k) widths[k] = widths_next[k];
   span_width = span_width_next;
 #endif
 }
@@ -50,7 +51,7 @@ REAL in_frame(REAL x, bool next) {
 #endif
 
 // With both caches holding the same span, the _next cache becomes span `j_next` (the one after):
-// next_span steps the span cache on, and the two swap.
+// next_span steps the span cache on (and the widths with it), and the two swap.
 void step_next_cache(CurveRecord curve, uint j_next, int n) {
   next_span(curve, j_next, n, 1);
   for (int k = 0; k < LAMBDAS; ++k) {
@@ -69,11 +70,6 @@ void step_next_cache(CurveRecord curve, uint j_next, int n) {
     inverse[k] = kept;
   }
 #ifndef BSPLINE_FLOAT64
-  for (int k = 0; k < WIDTHS; ++k) {
-    const REAL kept = widths_next[k];
-    widths_next[k] = widths[k];
-    widths[k] = kept;
-  }
   const REAL width = span_width_next;
   span_width_next = span_width;
   span_width = width;
@@ -138,9 +134,9 @@ uint evaluate_blocks(uint first_sample, uint w) {
     }
     // Window w ends past span j + 1: step on a span where it starts in span j + 1, else
     // search again (in a call of its own, after window w one sample at a time).
-    REAL x_start = span_position(curve, team + w * window, j, last_span, outside, unplaced);
-    if (unplaced || !(j + 1u < last_span && x_start >= next_begin(n))) return w;
-    follow_frame(curve, j);
+    REAL x_start = block_position(curve, team + w * window);
+    if (!(j + 1u < last_span && x_start >= next_begin(n))) return w;
+    follow_frame(left_remainder);
     ++j;  // the span cache takes _next's span, and _next the one after
     copy_next_to_cache();
     step_next_cache(curve, j + 1u, n);
