@@ -116,10 +116,11 @@ REAL cached_inverse(bool next, int k) { return inverse[k]; }
 #endif
 REAL span_reciprocal(int n, int p, int r) { return REAL(1) / (lambda[n + r] - lambda[n + r - p]); }
 
-#ifdef BSPLINE_FLOAT64
-// float64 caches 2q knots around span j, q = n (degree 0: q = 1, l_j and l_{j+1}, which only
-// bound the span: its basis reads none).
+// The cache's half width q = max(n, 1) around l_j: float64 caches 2q knots (degree 0: l_j and
+// l_{j+1}, which only bound the span: its basis reads none), float32 2q - 1 widths.
 int cached_half(int n) { return max(n, 1); }
+
+#ifdef BSPLINE_FLOAT64
 REAL span_knot(CurveRecord curve, uint j, int n, int k) {
   return knots[curve.knot_base + j - uint(cached_half(n)) + 1u + uint(k)];
 }
@@ -141,14 +142,13 @@ void frame_knots(int n) {
     if (k >= 0) lambda[k] = lambda[k + 1] - widths[k];
   }
 }
-// The widths float32 caches: q = max(n, 1) on each side of l_j less one (degree 0, the
-// derivative of order n or a zero spline above it, caches its span's own), the k-th from knot
-// record j - q + 1 + k; the span's width is widths[q - 1].
-int width_half(int n) { return max(n, 1); }
+// The widths float32 caches, q = cached_half(n), the k-th from knot record j - q + 1 + k (degree
+// 0, the derivative of order n or a zero spline above it, caches its span's own); the span's
+// width is widths[q - 1].
 // Knot record i's width and remainder (shaders/interface.h), as one load of two floats.
 vec2 width_record(CurveRecord curve, uint i) { return knot_halves[2u * (curve.knot_base + i) + 1u]; }
 void set_span_width(int n) {
-  span_width = widths[width_half(n) - 1];
+  span_width = widths[cached_half(n) - 1];
   span_reach = span_width;
 }
 #endif
@@ -160,7 +160,7 @@ void load_span(CurveRecord curve, uint j, int n, int d) {
     if (k < 2 * cached_half(n)) lambda[k] = span_knot(curve, j, n, k);
   }
 #else
-  const int q = width_half(n);
+  const int q = cached_half(n);
   for (int k = 0; k < WIDTHS; ++k) {
     const uint i = j - uint(q) + 1u + uint(k);
     if (k < q - 1) {  // before l_j: the width alone
@@ -205,7 +205,7 @@ void next_span(CurveRecord curve, uint j, int n, int d) {
     }
   }
 #else
-  const int q = width_half(n);
+  const int q = cached_half(n);
   const vec2 record = width_record(curve, j + uint(q) - 1u);  // the width that enters, and its remainder
   for (int k = 0; k < WIDTHS; ++k) {
     if (k < 2 * q - 2) {
