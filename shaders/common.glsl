@@ -6,18 +6,15 @@
 
 #include "interface.h"
 
-// POINT: a point or length on the t axis (shaders/interface.h), KNOT: a knot as the knot buffer
-// holds it (float32: the pair of lambda_i - t_0, then lambda_{i+1} - lambda_i).
+// POINT: a point or length on the t axis (shaders/interface.h).
 #ifdef BSPLINE_FLOAT64
 #define REAL double
 #define REAL4 dvec4
 #define POINT double
-#define KNOT double
 #else
 #define REAL float
 #define REAL4 vec4
 #define POINT vec2
-#define KNOT vec4
 #endif
 
 layout(local_size_x_id = BSPLINE_SPEC_WORKGROUP) in;  // the workgroup size is a specialization constant
@@ -32,11 +29,16 @@ uint first_sample_of_invocation(int run, int lanes) {
   return (gl_WorkGroupID.x * gl_WorkGroupSize.x + team * uint(lanes)) * uint(run) + lane;
 }
 
-layout(std430, binding = BSPLINE_BINDING_KNOTS) readonly buffer Knots { KNOT knots[]; };
-#ifndef BSPLINE_FLOAT64
-// float32's knot buffer as halves of records: record i's pair at 2i, its width and remainder at
-// 2i + 1, which lavapipe loads as two floats (from a vec4 record it would load all four).
+#ifdef BSPLINE_FLOAT64
+layout(std430, binding = BSPLINE_BINDING_KNOTS) readonly buffer Knots { double knots[]; };
+#else
+// float32's knot records (shaders/interface.h: the pair lambda_i - t_0, then the width
+// lambda_{i+1} - lambda_i and its remainder) as halves: record i's pair at 2i, its width and
+// remainder at 2i + 1, each read as two floats (lavapipe loads all four floats of a vec4 for
+// any part of it).
 layout(std430, binding = BSPLINE_BINDING_KNOTS) readonly buffer KnotHalves { vec2 knot_halves[]; };
+vec2 knot_pair(uint i) { return knot_halves[2u * i]; }
+vec2 width_record(uint i) { return knot_halves[2u * i + 1u]; }
 #endif
 layout(std430, binding = BSPLINE_BINDING_COEFFICIENTS) readonly buffer Coefficients { REAL coefficients[]; };
 layout(std430, binding = BSPLINE_BINDING_POSITIONS) readonly buffer Positions { POINT positions[]; };

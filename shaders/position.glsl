@@ -176,7 +176,7 @@ void set_anchor(uint g, vec2 u, bool moved) {
 // neighbours may follow it: the hi parts' difference is exact where they are close (Sterbenz),
 // so the position keeps its digits however large t and the knot are.
 REAL place_in_span(CurveRecord curve, uint g, uint j, vec2 t, bool moved) {
-  const vec2 u = pair_sum(t, -knots[curve.knot_base + j].xy);
+  const vec2 u = pair_sum(t, -knot_pair(curve.knot_base + j));
   set_anchor(g, u, moved);
   return u.x;
 }

@@ -11,8 +11,8 @@
 bool knot_at_or_below(uint index, POINT t) { return knots[index] <= t; }
 bool below_knot(POINT t, uint index) { return t < knots[index]; }
 #else
-bool knot_at_or_below(uint index, POINT t) { return pair_less_equal(knots[index].xy, t); }
-bool below_knot(POINT t, uint index) { return pair_less(t, knots[index].xy); }
+bool knot_at_or_below(uint index, POINT t) { return pair_less_equal(knot_pair(index), t); }
+bool below_knot(POINT t, uint index) { return pair_less(t, knot_pair(index)); }
 #endif
 
 // find_span(): galloping from the hint, then bisection, over the curve's knots (base: its
@@ -145,8 +145,6 @@ void frame_knots(int n) {
 // The widths float32 caches, q = cached_half(n), the k-th from knot record j - q + 1 + k (degree
 // 0, the derivative of order n or a zero spline above it, caches its span's own); the span's
 // width is widths[q - 1].
-// Knot record i's width and remainder (shaders/interface.h), as one load of two floats.
-vec2 width_record(CurveRecord curve, uint i) { return knot_halves[2u * (curve.knot_base + i) + 1u]; }
 void set_span_width(int n) {
   span_width = widths[cached_half(n) - 1];
   span_reach = span_width;
@@ -164,9 +162,9 @@ void load_span(CurveRecord curve, uint j, int n, int d) {
   for (int k = 0; k < WIDTHS; ++k) {
     const uint i = j - uint(q) + 1u + uint(k);
     if (k < q - 1) {  // before l_j: the width alone
-      widths[k] = knots[curve.knot_base + i].z;
+      widths[k] = width_record(curve.knot_base + i).x;
     } else if (k < 2 * q - 1) {
-      const vec2 record = width_record(curve, i);
+      const vec2 record = width_record(curve.knot_base + i);
       widths[k] = record.x;
       remainders[k - q + 1] = record.y;
     }
@@ -206,7 +204,7 @@ void next_span(CurveRecord curve, uint j, int n, int d) {
   }
 #else
   const int q = cached_half(n);
-  const vec2 record = width_record(curve, j + uint(q) - 1u);  // the width that enters, and its remainder
+  const vec2 record = width_record(curve.knot_base + j + uint(q) - 1u);  // the width that enters, and its remainder
   for (int k = 0; k < WIDTHS; ++k) {
     if (k < 2 * q - 2) {
       widths[k] = widths[k + 1];
