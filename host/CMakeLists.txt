@@ -6,16 +6,20 @@ find_path(VOLK_SOURCE_DIR volk.c REQUIRED)   # Debian's libvulkan-volk-dev ships
 include(${PROJECT_SOURCE_DIR}/cmake/SpirvHeader.cmake)
 
 # Shaders -> SPIR-V headers in the build folder; one source per shader, precision by a define,
-# and evaluate.comp's vec4 blocks (evaluate_blocks_*) by another.
+# evaluate.comp's vec4 blocks (evaluate_blocks_*) by another, and its packed vec3 stores
+# (evaluate_scalar_*, for devices with scalarBlockLayout) by a third.
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${generated})
 set(shader_headers "")
-foreach(variant evaluate evaluate_blocks write_only)
+foreach(variant evaluate evaluate_blocks evaluate_scalar write_only)
   set(shader ${variant})
   set(variant_defines "")
   if(variant STREQUAL "evaluate_blocks")
     set(shader evaluate)
     set(variant_defines BSPLINE_VEC4_BLOCKS)
+  elseif(variant STREQUAL "evaluate_scalar")
+    set(shader evaluate)
+    set(variant_defines BSPLINE_SCALAR_STORES)
   endif()
   foreach(precision f32 f64)
     set(defines ${variant_defines})

@@ -9,10 +9,14 @@
 // POINT: a point or length on the t axis (shaders/interface.h).
 #ifdef BSPLINE_FLOAT64
 #define REAL double
+#define REAL2 dvec2
+#define REAL3 dvec3
 #define REAL4 dvec4
 #define POINT double
 #else
 #define REAL float
+#define REAL2 vec2
+#define REAL3 vec3
 #define REAL4 vec4
 #define POINT vec2
 #endif
@@ -43,9 +47,16 @@ vec2 width_record(uint i) { return knot_halves[2u * i + 1u]; }
 layout(std430, binding = BSPLINE_BINDING_COEFFICIENTS) readonly buffer Coefficients { REAL coefficients[]; };
 layout(std430, binding = BSPLINE_BINDING_POSITIONS) readonly buffer Positions { POINT positions[]; };
 layout(std430, binding = BSPLINE_BINDING_VALUES) writeonly buffer Values { REAL values[]; };
-// The same buffer as blocks of four values (evaluate.comp's VEC4_BLOCKS): lavapipe stores a
-// vector's components in one pass over a SIMD vector's lanes, half the cost of four passes.
+// The same buffer as vectors of two, three and four values (evaluate.comp's VECTOR_STORE and
+// VEC4_BLOCKS): lavapipe stores a vector's components in one pass over a SIMD vector's lanes,
+// not one pass each. std430 pads vec3 to four values; packed vec3 arrays need the scalar layout
+// (the module built with BSPLINE_SCALAR_STORES, for devices with scalarBlockLayout enabled).
+layout(std430, binding = BSPLINE_BINDING_VALUES) writeonly buffer Values2 { REAL2 values2[]; };
+layout(std430, binding = BSPLINE_BINDING_VALUES) writeonly buffer Values3Std430 { REAL3 values3_std430[]; };
 layout(std430, binding = BSPLINE_BINDING_VALUES) writeonly buffer Values4 { REAL4 values4[]; };
+#ifdef BSPLINE_SCALAR_STORES  // (evaluate.comp enables GL_EXT_scalar_block_layout)
+layout(scalar, binding = BSPLINE_BINDING_VALUES) writeonly buffer Values3 { REAL3 values3[]; };
+#endif
 
 // One curve's record (shaders/interface.h): a single curve's in the push constants, a batch's
 // in its table, and each workgroup's first curve in group_first_curve (one entry more than

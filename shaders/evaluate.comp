@@ -9,8 +9,12 @@
 // invocation finding its first sample's curve by bisection over the curves' sample_start
 // (each curve's samples begin a run: the samples between curves are gaps, skipped).
 // Built with BSPLINE_VEC4_BLOCKS (vec4_blocks.glsl), dense single curves of d = 1 store each
-// lane's four consecutive samples as one vector.
+// lane's four consecutive samples as one vector; built with BSPLINE_SCALAR_STORES, samples of
+// d = 3 may be stored as one packed vec3 (VECTOR_STORE).
 #extension GL_GOOGLE_include_directive : require
+#ifdef BSPLINE_SCALAR_STORES
+#extension GL_EXT_scalar_block_layout : require
+#endif
 #include "common.glsl"
 
 // 0 for DEGREE or DIMENSION: each curve's own (batches that mix them), up to the MAX_ bounds.
@@ -45,6 +49,18 @@ layout(constant_id = BSPLINE_SPEC_WALK) const int WALK = 1;
 layout(constant_id = BSPLINE_SPEC_WIDE_INDEX) const int WIDE_INDEX = 1;
 // 0 where no curve is periodic: the seam's comparison (t_m takes t_0's value) is left out.
 layout(constant_id = BSPLINE_SPEC_ANY_PERIODIC) const int ANY_PERIODIC = 1;
+// Where DIMENSION is 2, 3 or 4 and each sample's values (and tangents) start at a multiple of
+// it: the values per element of the output's vector view that stores a sample's values as one
+// vector (lavapipe stores a vector's components in one pass over the lanes, not one pass each):
+// values2, values4, and for d = 3 values3 (packed, 3: the module built with
+// BSPLINE_SCALAR_STORES, for scalarBlockLayout; without it, 3 is 0) or values3_std430 (4).
+// 0: one store per value.
+layout(constant_id = BSPLINE_SPEC_VECTOR_STORE) const int VECTOR_STORE = 0;
+#ifdef BSPLINE_SCALAR_STORES
+const int STORE_WIDTH = VECTOR_STORE;
+#else
+const int STORE_WIDTH = VECTOR_STORE == 3 ? 0 : VECTOR_STORE;
+#endif
 // VEC4_BLOCKS (the module built with BSPLINE_VEC4_BLOCKS): each lane takes BLOCK consecutive
 // samples of its team's window of BLOCK * LANES and stores them as one vector (values4), which
 // lavapipe writes in one pass over the lanes instead of BLOCK. A window whose samples lie in two
@@ -231,6 +247,8 @@ void write_sample(CurveRecord curve, uint g, REAL x, bool outside, uint j, uint 
 #ifndef BSPLINE_FLOAT64
   const bool beyond = end_span && near_an_end(x, j, first_span, last_span);
 #endif
+  REAL4 packed = REAL4(0);  // STORE_WIDTH: the d values, and their tangents
+  REAL4 packed_slope = REAL4(0);
   for (int k = 0; k < MAX_DIMENSION; ++k) {
     if (k >= d) continue;
     precise REAL sum = REAL(0);
@@ -241,8 +259,35 @@ void write_sample(CurveRecord curve, uint g, REAL x, bool outside, uint j, uint 
 #ifndef BSPLINE_FLOAT64
     if (beyond) sum = end_piece(x, j, last_span, n, d, k, tangent);
 #endif
-    values[out_base + uint(k)] = outside ? not_a_number() : (DERIVATIVE > n ? REAL(0) : sum);
-    if (TANGENTS != 0) values[tangent_out + uint(k)] = outside ? not_a_number() : tangent;
+    const REAL value = outside ? not_a_number() : (DERIVATIVE > n ? REAL(0) : sum);
+    const REAL slope = outside ? not_a_number() : tangent;
+    if (STORE_WIDTH == 0) {
+      values[out_base + uint(k)] = value;
+      if (TANGENTS != 0) values[tangent_out + uint(k)] = slope;
+    } else if (k < 4) {
+      packed[k] = value;
+      packed_slope[k] = slope;
+    }
+  }
+  const uint out_vector = out_base / uint(max(STORE_WIDTH, 1));
+  const uint tangent_vector = tangent_out / uint(max(STORE_WIDTH, 1));
+  if (STORE_WIDTH == 2) {
+    values2[out_vector] = packed.xy;
+    if (TANGENTS != 0) values2[tangent_vector] = packed_slope.xy;
+  }
+#ifdef BSPLINE_SCALAR_STORES
+  if (STORE_WIDTH == 3) {
+    values3[out_vector] = packed.xyz;
+    if (TANGENTS != 0) values3[tangent_vector] = packed_slope.xyz;
+  }
+#endif
+  if (STORE_WIDTH == 4 && DIMENSION == 3) {
+    values3_std430[out_vector] = packed.xyz;
+    if (TANGENTS != 0) values3_std430[tangent_vector] = packed_slope.xyz;
+  }
+  if (STORE_WIDTH == 4 && DIMENSION == 4) {
+    values4[out_vector] = packed;
+    if (TANGENTS != 0) values4[tangent_vector] = packed_slope;
   }
 }
 

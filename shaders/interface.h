@@ -20,7 +20,8 @@
 #define BSPLINE_SPEC_WALK 12
 #define BSPLINE_SPEC_WIDE_INDEX 13
 #define BSPLINE_SPEC_ANY_PERIODIC 14
-#define BSPLINE_SPEC_COUNT 15
+#define BSPLINE_SPEC_VECTOR_STORE 15
+#define BSPLINE_SPEC_COUNT 16
 
 // Extrapolation modes, the values of bspline::Extrapolation (error is checked on the host).
 #define BSPLINE_MODE_EXTEND 0

@@ -20,6 +20,7 @@ add_executable(bspline_tests
   test_scipy.cpp
   test_malformed_jobs.cpp
   test_vulkan.cpp
+  test_vector_stores.cpp
   test_batch.cpp
   test_float32.cpp
   test_plot.cpp

@@ -177,6 +177,47 @@ TEST_F(VulkanBatch, GapsBetweenCurvesWriteNothing) {
   }
 }
 
+// Batches whose curves all have d = 2 or d = 3 components, with tangents (packed, and std430:
+// d = 3 padded to 4 values), into a buffer at an offset that keeps every sample's values aligned
+// (0) and at one a value past it: each sample's values and tangents stored as one vector and
+// value by value give the same bytes, and nothing is written past the plan's end.
+TEST_F(VulkanBatch, VectorStoresGiveTheBitsOfStoringValueByValue) {
+  for (std::size_t d : {2, 3}) {
+    Curves curves;
+    curves.t.resize(6);
+    curves.p.resize(6);
+    for (std::size_t i = 0; i < 6; ++i) {
+      const std::size_t points = 5 + 9 * i;
+      curves.t[i] = oracle::irregular_t(points, static_cast<unsigned>(300 + i));
+      curves.p[i] = oracle::random_values(points * d, static_cast<unsigned>(400 + i));
+      curves.problems.push_back({{curves.t[i], curves.p[i], d}, 3, Boundary::natural()});
+    }
+    const std::vector<Spline> splines = interpolate_all(curves.problems);
+    for (Precision precision : precisions()) {
+      const VkDeviceSize real = precision == Precision::f64 ? 8 : 4;
+      Batch batch(*context_, splines, precision);
+      std::vector<CurveRequest> requests;
+      for (std::size_t i = 0; i < splines.size(); ++i) requests.push_back({40 + 13 * i, {}, {}});
+      for (Layout layout : {Layout::packed, Layout::std430}) {
+        BatchPlan plan = batch.plan(requests, layout, true);
+        const VkDeviceSize end = plan.placement().end, bytes = end + real + 64;
+        Buffer out(*context_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+        auto* data = static_cast<unsigned char*>(out.mapped());
+        auto written = [&](VkDeviceSize offset) {
+          std::fill(data, data + bytes, 0xA5);
+          batch.evaluate_into(plan, out.handle(), offset);
+          for (VkDeviceSize at = offset + end; at < bytes; ++at) EXPECT_EQ(data[at], 0xA5) << "d " << d << " byte " << at;
+          return std::vector<unsigned char>(data + offset, data + offset + end);
+        };
+        const std::vector<unsigned char> aligned = written(0);
+        EXPECT_TRUE(aligned == written(real)) << "d " << d << ", stride " << stride_elements(layout, d);
+        batch.forget(out.handle());
+      }
+    }
+  }
+  skip_unless_float64();
+}
+
 TEST_F(VulkanBatch, RequestsAreChecked) {
   const Curves curves = mixed_curves(3);
   const std::vector<Spline> splines = interpolate_all(curves.problems);

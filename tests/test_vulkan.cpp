@@ -25,6 +25,7 @@ using namespace bspline;
 using helpers::clamped_for;
 using helpers::closed;
 using namespace bspline::vulkan;
+using helpers::relative_difference;
 using helpers::Vulkan;
 
 namespace {
@@ -41,29 +42,6 @@ std::vector<double> positions_for(const std::vector<double>& t, unsigned seed) {
   std::uniform_real_distribution<double> where(a - 2, b + 2);
   for (int i = 0; i < 200; ++i) x.push_back(where(random));
   return x;
-}
-
-struct Worst {
-  double error = 0;
-};
-
-// max |gpu - cpu| / max(max|p|, max|cpu|) over every sample and component.
-double relative_difference(const std::vector<double>& gpu, const std::vector<double>& cpu,
-                           const std::vector<double>& p) {
-  double scale = 0;
-  for (double v : p) scale = std::max(scale, std::abs(v));
-  for (double v : cpu) {
-    if (std::isfinite(v)) scale = std::max(scale, std::abs(v));
-  }
-  double worst = 0;
-  for (std::size_t i = 0; i < cpu.size(); ++i) {
-    if (std::isnan(cpu[i]) || std::isnan(gpu[i])) {
-      EXPECT_EQ(std::isnan(cpu[i]), std::isnan(gpu[i])) << i;
-      continue;
-    }
-    worst = std::max(worst, std::abs(gpu[i] - cpu[i]) / scale);
-  }
-  return worst;
 }
 
 }  // namespace
@@ -287,89 +265,6 @@ TEST_F(Vulkan, RunLengthsGiveIdenticalResults) {
   }
 }
 
-// One curve of dimension 1 on a dense uniform grid inside the domain takes vec4 blocks on CPU
-// devices (VEC4_BLOCKS in shaders/evaluate.comp): windows of 4 x lanes samples in one pass where
-// they lie in one span or two, one sample at a time where a short interval puts more knots in
-// them (the intervals here differ ninefold), and at the dispatch's end (the count leaves a part
-// of a window). Degrees 1, 2, 3 and 5, derivative orders 0, 1 and n: in float64 the same bits as
-// one sample per invocation (which never takes blocks) and the CPU's values; in float32 both
-// within its bound of the exact spline.
-TEST_F(Vulkan, Vec4BlocksGiveTheSameBitsAsOneSampleAtATime) {
-  const std::vector<double> t = oracle::irregular_t(60, 21);
-  const std::vector<double> p = oracle::random_values(60, 22);
-  const std::size_t count = 59 * 80 + 37;
-  const double a = t.front();
-  const double b = t.back();
-  std::vector<double> x(count);
-  for (std::size_t i = 0; i < count; ++i)
-    x[i] = static_cast<double>(i) * ((b - a) / static_cast<double>(count - 1)) + a;
-  x.back() = b;
-  for (int degree : {1, 2, 3, 5}) {
-    const Spline spline = interpolate({t, p, 1}, degree, clamped_for(degree, 1));
-    for (Precision precision : precisions()) {
-      for (int order : {0, 1, degree}) {
-        auto run = [&](std::uint32_t samples_per_invocation) {
-          EvaluatorOptions options;
-          options.samples_per_invocation = samples_per_invocation;
-          Evaluator evaluator(*context_, spline, precision, options);
-          std::vector<double> out;
-          evaluator.evaluate_uniform(count, a, b, order, {}, [&](std::size_t, std::span<const double> v) {
-            out.insert(out.end(), v.begin(), v.end());
-          });
-          // lavapipe, a CPU device: blocks at the default run, never at one sample a run.
-          EXPECT_EQ(bspline::vulkan::testing::last_job_took_vec4_blocks(evaluator), samples_per_invocation == 0);
-          return out;
-        };
-        const std::vector<double> blocks = run(0);
-        const std::vector<double> one_at_a_time = run(1);
-        std::vector<double> cpu(count);
-        spline.evaluate(x, cpu, order);
-        if (precision == Precision::f64) {
-          EXPECT_EQ(blocks, one_at_a_time) << "degree " << degree << ", order " << order;
-          EXPECT_LE(relative_difference(blocks, cpu, p), 1e-12) << "degree " << degree << ", order " << order;
-        } else {  // each places its samples from its own first one: float32's bound, not the same bits
-          EXPECT_LE(relative_difference(blocks, cpu, {}), 2e-6) << "degree " << degree << ", order " << order;
-          EXPECT_LE(relative_difference(one_at_a_time, cpu, {}), 2e-6) << "degree " << degree << ", order " << order;
-        }
-      }
-    }
-  }
-  skip_unless_float64();
-}
-
-// record() into a renderer's buffer takes vec4 blocks too where the offset is a multiple of 4
-// values: the streamed job's bits, and nothing written before the offset or past the end.
-TEST_F(Vulkan, Vec4BlocksIntoADeviceBufferAtAnOffset) {
-  const std::vector<double> t = oracle::irregular_t(20, 23);
-  const std::vector<double> p = oracle::random_values(20, 24);
-  const Spline spline = interpolate({t, p, 1}, 3, Boundary::natural());
-  const std::size_t count = 19 * 100 + 13;
-  const VkDeviceSize offset = 256;  // a multiple of every device's minStorageBufferOffsetAlignment
-  for (Precision precision : precisions()) {
-    const std::size_t real = precision == Precision::f64 ? 8 : 4;
-    Evaluator evaluator(*context_, spline, precision);
-    Buffer buffer(*context_, offset + count * real + 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-    auto* bytes = static_cast<unsigned char*>(buffer.mapped());
-    std::memset(bytes, 0xff, offset + count * real + 64);
-    evaluator.evaluate_uniform_into(buffer.handle(), offset, count, t.front(), t.back(), 0);
-    EXPECT_TRUE(bspline::vulkan::testing::last_job_took_vec4_blocks(evaluator));
-    std::vector<double> streamed;
-    evaluator.evaluate_uniform(count, t.front(), t.back(), 0, {}, [&](std::size_t, std::span<const double> values) {
-      streamed.insert(streamed.end(), values.begin(), values.end());
-    });
-    for (std::size_t i = 0; i < count; ++i) {
-      const double value = precision == Precision::f64 ? reinterpret_cast<const double*>(bytes + offset)[i]
-                                                       : reinterpret_cast<const float*>(bytes + offset)[i];
-      ASSERT_EQ(value, streamed[i]) << i;
-    }
-    EXPECT_EQ(bytes[offset - 1], 0xff);             // nothing before the offset
-    EXPECT_EQ(bytes[offset + count * real], 0xff);  // nor past the end
-  }
-  skip_unless_float64();
-}
-
-// The float sink gets the device's floats (f32) or the doubles rounded to float (f64): the
-// double sink's values, as floats.
 TEST_F(Vulkan, FloatSinkGetsTheValuesAsFloats) {
   const std::vector<double> t = oracle::irregular_t(30, 16);
   const Spline spline = interpolate({t, oracle::random_values(30 * 3, 17), 3}, 3, Boundary::natural());

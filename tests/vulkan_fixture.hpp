@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -50,5 +52,25 @@ class Vulkan : public ::testing::Test {
   static inline Context* context_ = nullptr;
   static inline std::vector<std::string>* messages_ = nullptr;
 };
+
+// max |gpu - cpu| / max(max|p|, max|cpu|) over every sample and component; a NaN on one side
+// must be one on the other.
+inline double relative_difference(const std::vector<double>& gpu, const std::vector<double>& cpu,
+                                  const std::vector<double>& p) {
+  double scale = 0;
+  for (double v : p) scale = std::max(scale, std::abs(v));
+  for (double v : cpu) {
+    if (std::isfinite(v)) scale = std::max(scale, std::abs(v));
+  }
+  double worst = 0;
+  for (std::size_t i = 0; i < cpu.size(); ++i) {
+    if (std::isnan(cpu[i]) || std::isnan(gpu[i])) {
+      EXPECT_EQ(std::isnan(cpu[i]), std::isnan(gpu[i])) << i;
+      continue;
+    }
+    worst = std::max(worst, std::abs(gpu[i] - cpu[i]) / scale);
+  }
+  return worst;
+}
 
 }  // namespace helpers

@@ -177,7 +177,7 @@ void Batch::record(VkCommandBuffer command, BatchPlan& plan, VkBuffer buffer, Vk
   const detail::Target target =
       dispatcher.target(buffer, offset, offset + state.placement.end, state.jobs.front().shader.window,
                         state.curves.handle(), state.group_curves.handle());
-  const detail::Dispatch dispatch{.constants = state.constants,
+  const detail::Dispatch dispatch{.constants = detail::at_target(state.constants, target.target_base),
                                   .count = state.dispatch_samples,
                                   .target_base = target.target_base,
                                   .curves = state.jobs.size()};

@@ -18,9 +18,11 @@
 
 namespace bspline::vulkan::detail {
 
-// EvaluatorStats, and whether the last job stored vec4 blocks (for tests).
+// EvaluatorStats, and how the last job stored its samples (for tests): vec4 blocks, or each
+// sample's values as a vector of vector_store (0: value by value).
 struct Stats : EvaluatorStats {
   bool vec4_blocks = false;
+  int vector_store = 0;
 };
 
 // The caller's sink: one of the two.

@@ -99,6 +99,23 @@ VkInstance create_instance(bool validation, std::function<void(Severity, std::st
   return instance;
 }
 
+// Whether the device offers VK_EXT_scalar_block_layout with its scalarBlockLayout feature.
+bool has_scalar_block_layout(VkPhysicalDevice device) {
+  std::uint32_t count = 0;
+  if (vkEnumerateDeviceExtensionProperties(device, nullptr, &count, nullptr) != VK_SUCCESS) return false;
+  std::vector<VkExtensionProperties> extensions(count);
+  if (vkEnumerateDeviceExtensionProperties(device, nullptr, &count, extensions.data()) != VK_SUCCESS) return false;
+  const bool listed = std::any_of(extensions.begin(), extensions.end(), [](const VkExtensionProperties& e) {
+    return std::string_view(e.extensionName) == VK_EXT_SCALAR_BLOCK_LAYOUT_EXTENSION_NAME;
+  });
+  if (!listed || vkGetPhysicalDeviceFeatures2 == nullptr) return false;
+  VkPhysicalDeviceScalarBlockLayoutFeaturesEXT scalar{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SCALAR_BLOCK_LAYOUT_FEATURES_EXT};
+  VkPhysicalDeviceFeatures2 features2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+  features2.pNext = &scalar;
+  vkGetPhysicalDeviceFeatures2(device, &features2);
+  return scalar.scalarBlockLayout == VK_TRUE;
+}
+
 DeviceInfo describe(VkPhysicalDevice device, std::uint32_t index) {
   VkPhysicalDeviceProperties properties;
   vkGetPhysicalDeviceProperties(device, &properties);
@@ -123,6 +140,7 @@ DeviceInfo describe(VkPhysicalDevice device, std::uint32_t index) {
     properties2.pNext = &subgroup;
     vkGetPhysicalDeviceProperties2(device, &properties2);
     info.subgroup_size = std::max(subgroup.subgroupSize, 1u);
+    info.scalar_block_layout = has_scalar_block_layout(device);
   }
   for (std::uint32_t h = 0; h < memory.memoryHeapCount; ++h) {
     if (memory.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) {
@@ -296,12 +314,20 @@ void Context::create_device() {
   device_info.queueCreateInfoCount = 1;
   device_info.pQueueCreateInfos = &queue_info;
   device_info.pEnabledFeatures = &features;
+  VkPhysicalDeviceScalarBlockLayoutFeaturesEXT scalar{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SCALAR_BLOCK_LAYOUT_FEATURES_EXT};
+  const char* scalar_extension = VK_EXT_SCALAR_BLOCK_LAYOUT_EXTENSION_NAME;
+  if (info_.scalar_block_layout) {
+    scalar.scalarBlockLayout = VK_TRUE;
+    device_info.pNext = &scalar;
+    device_info.enabledExtensionCount = 1;
+    device_info.ppEnabledExtensionNames = &scalar_extension;
+  }
   table_ = std::make_unique<VolkDeviceTable>();
   check(vkCreateDevice(physical_device_, &device_info, nullptr, &device_), "vkCreateDevice");
   volkLoadDeviceTable(table_.get(), device_);
   owned_device_ = OwnedRoot<VkDevice>(device_, table_->vkDestroyDevice, table_->vkDeviceWaitIdle);
   table_->vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
-  pipelines_ = std::make_unique<detail::PipelineStore>(device_, *table_);
+  pipelines_ = std::make_unique<detail::PipelineStore>(device_, *table_, info_.scalar_block_layout);
 }
 
 Context::Context(const AdoptedDevice& adopted) : adopted_(true) {
@@ -323,6 +349,7 @@ Context::Context(const AdoptedDevice& adopted) : adopted_(true) {
   queue_family_ = adopted.queue_family;
   info_ = describe(physical_device_, 0);
   info_.float64 = info_.float64 && adopted.float64;
+  info_.scalar_block_layout = info_.scalar_block_layout && adopted.scalar_block_layout;
   vkGetPhysicalDeviceMemoryProperties(physical_device_, &memory_);
   std::uint32_t family_count = 0;
   vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &family_count, nullptr);
@@ -334,7 +361,7 @@ Context::Context(const AdoptedDevice& adopted) : adopted_(true) {
   }
   table_ = std::make_unique<VolkDeviceTable>();
   volkLoadDeviceTable(table_.get(), device_);
-  pipelines_ = std::make_unique<detail::PipelineStore>(device_, *table_);
+  pipelines_ = std::make_unique<detail::PipelineStore>(device_, *table_, info_.scalar_block_layout);
 }
 
 Context::Context(Context&& other) noexcept = default;

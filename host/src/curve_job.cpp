@@ -62,6 +62,26 @@ bool vec4_blocks(const CurveJob& job, const DispatchShape& shape) {
   return shape.cpu_device && form && grid && dense;
 }
 
+// The shader's VECTOR_STORE where every curve has d = 2, 3 or 4 components: the values per
+// element of a vector view of the output whose elements hold the samples' values (2, 4: d's
+// vectors; for d = 3, 4: vec3 padded to vec4, std430's, and 3: packed vec3, which needs
+// scalarBlockLayout), where each sample's values start at a multiple of it (each curve's output
+// and tangent bases and its stride; the target's, at_target). lavapipe stores a vector's
+// components in one pass over a SIMD vector's lanes, which for d = 3 costs about a third of
+// three passes. Else 0: one store per value.
+std::int32_t vector_store(std::span<const CurveJob> jobs, const DispatchShape& shape, bool one_dimension) {
+  const std::size_t d = jobs.front().curve->dimension;
+  if (!one_dimension || d < 2 || d > 4) return 0;
+  auto aligned = [&](std::size_t width) {
+    return std::all_of(jobs.begin(), jobs.end(), [&](const CurveJob& job) {
+      const CurvePlacement& p = job.placement;
+      return p.output_base % width == 0 && p.stride % width == 0 && (!shape.tangents || p.tangent_base % width == 0);
+    });
+  };
+  const std::size_t first = d == 3 ? 4 : d;
+  if (aligned(first)) return static_cast<std::int32_t>(first);
+  return d == 3 && shape.scalar_layout && aligned(3) ? 3 : 0;
+}
 
 // The spline the shader evaluates (ShaderSpline): float32 takes f^(order)'s, and for orders
 // above n the zero spline of degree 0 over the real knots.
@@ -276,8 +296,16 @@ Specialization specialization(std::span<const CurveJob> jobs, const DispatchShap
   s.walk = walk;
   s.wide_index = wide_index(shape.dispatch_samples);
   s.any_periodic = any_periodic ? 1 : 0;
+  s.vector_store = vector_store(jobs, shape, one_dimension);
   s.vec4_blocks = jobs.size() == 1 && vec4_blocks(jobs.front(), fitted) ? 1 : 0;
-  return s;
+  return at_target(s, shape.target_base);
+}
+
+Specialization at_target(Specialization constants, std::size_t target_base) {
+  if (constants.vector_store != 0 && target_base % static_cast<std::size_t>(constants.vector_store) != 0) {
+    constants.vector_store = 0;
+  }
+  return constants;
 }
 
 std::int32_t interleaved_lanes(std::uint32_t subgroup_size, std::uint32_t workgroup_size, std::size_t samples,

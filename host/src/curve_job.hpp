@@ -68,12 +68,16 @@ void copy_positions(Precision precision, double origin, std::span<const double> 
 // What a dispatch is specialized for, beyond its jobs.
 struct DispatchShape {
   bool tangents = false, batch = false, cpu_device = false;
+  bool scalar_layout = false;  // the device has scalarBlockLayout enabled (packed vec3 stores)
   std::int32_t workgroup = 64, run = 1, lanes = 1;
   std::size_t dispatch_samples = 0;  // the dispatch's sample indices (a batch's with its gaps)
   std::size_t target_base = 0;       // element index of the target in the bound output range
 };
 // The specialization constants for `jobs` (one, or a batch's) with `shape`.
 Specialization specialization(std::span<const CurveJob> jobs, const DispatchShape& shape);
+// `constants` (made for a target at element 0) for a dispatch into a target at element
+// `target_base`: without vector stores where that base breaks their alignment.
+Specialization at_target(Specialization constants, std::size_t target_base);
 // Their RUN: shape.run, shortened on CPU devices where an invocation's loops would pass
 // lavapipe's limit of loop iterations (see curve_job.cpp).
 std::int32_t job_run(std::span<const CurveJob> jobs, const DispatchShape& shape);

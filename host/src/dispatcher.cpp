@@ -83,6 +83,7 @@ DispatchShape Dispatcher::shape(bool tangents, std::int32_t lanes, std::size_t d
   return {.tangents = tangents,
           .batch = batch_,
           .cpu_device = context_->info().type == VK_PHYSICAL_DEVICE_TYPE_CPU,
+          .scalar_layout = context_->info().scalar_block_layout,
           .workgroup = static_cast<std::int32_t>(options_.workgroup_size),
           .run = static_cast<std::int32_t>(options_.samples_per_invocation),
           .lanes = lanes,

@@ -50,6 +50,7 @@ struct TestingAccess {
         context, spline, precision, options, knobs.write_only ? Shader::write_only : Shader::evaluate, knobs.staged));
   }
   static bool vec4_blocks(const Evaluator& evaluator) { return evaluator.impl_->stats.vec4_blocks; }
+  static int vector_store(const Evaluator& evaluator) { return evaluator.impl_->stats.vector_store; }
 };
 
 }  // namespace detail
@@ -60,6 +61,7 @@ Evaluator make_evaluator(const Context& context, const Spline& spline, Precision
   return detail::TestingAccess::make(context, spline, precision, options, knobs);
 }
 bool last_job_took_vec4_blocks(const Evaluator& evaluator) { return detail::TestingAccess::vec4_blocks(evaluator); }
+int last_job_vector_store(const Evaluator& evaluator) { return detail::TestingAccess::vector_store(evaluator); }
 }  // namespace testing
 
 Evaluator::Evaluator(const Context& context, const Spline& spline, Precision precision, EvaluatorOptions options)
@@ -140,6 +142,7 @@ Placement Evaluator::record(VkCommandBuffer command, const RecordTarget& target,
                                   .target_base = bound.target_base};
   dispatcher.record(command, bound.set, dispatch, barriers);
   impl_->stats.vec4_blocks = dispatch.constants.vec4_blocks != 0;
+  impl_->stats.vector_store = dispatch.constants.vector_store;
   impl_->stats.pipeline_seconds = dispatcher.pipeline_seconds();
   return where;
 }

@@ -7,12 +7,14 @@
 #include "evaluate_blocks_f64.h"
 #include "evaluate_f32.h"
 #include "evaluate_f64.h"
+#include "evaluate_scalar_f32.h"
+#include "evaluate_scalar_f64.h"
 #include "write_only_f32.h"
 #include "write_only_f64.h"
 
 namespace bspline::vulkan::detail {
 
-Program::Program(VkDevice device, const VolkDeviceTable& vk, Precision precision, Shader shader)
+Program::Program(VkDevice device, const VolkDeviceTable& vk, Precision precision, Shader shader, bool scalar_layout)
     : device_(device), vk_(&vk) {
   const bool f64 = precision == Precision::f64;
   auto make_module = [&](const std::uint32_t* code, std::size_t size) {
@@ -30,6 +32,10 @@ Program::Program(VkDevice device, const VolkDeviceTable& vk, Precision precision
     module_ = f64 ? make_module(evaluate_f64, sizeof evaluate_f64) : make_module(evaluate_f32, sizeof evaluate_f32);
     blocks_module_ = f64 ? make_module(evaluate_blocks_f64, sizeof evaluate_blocks_f64)
                          : make_module(evaluate_blocks_f32, sizeof evaluate_blocks_f32);
+    if (scalar_layout) {
+      scalar_module_ = f64 ? make_module(evaluate_scalar_f64, sizeof evaluate_scalar_f64)
+                           : make_module(evaluate_scalar_f32, sizeof evaluate_scalar_f32);
+    }
   }
 
   VkDescriptorSetLayoutBinding bindings[BSPLINE_BINDING_COUNT];
@@ -67,7 +73,10 @@ VkPipeline Program::pipeline(const Specialization& constants, double& seconds) {
   VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
   info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
   info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  info.stage.module = constants.vec4_blocks != 0 && blocks_module_ ? blocks_module_.get() : module_.get();
+  // (Without the scalar module, evaluate.comp stores a d = 3 sample's values one by one.)
+  info.stage.module = constants.vec4_blocks != 0 && blocks_module_                ? blocks_module_.get()
+                      : constants.vector_store == 3 && scalar_module_ ? scalar_module_.get()
+                                                                      : module_.get();
   info.stage.pName = "main";
   info.stage.pSpecializationInfo = &specialization;
   info.layout = pipeline_layout_.get();
@@ -82,7 +91,7 @@ VkPipeline Program::pipeline(const Specialization& constants, double& seconds) {
 Program& PipelineStore::program(Precision precision, Shader shader) {
   const std::lock_guard<std::mutex> lock(mutex_);
   std::unique_ptr<Program>& program = programs_[{precision, shader}];
-  if (!program) program = std::make_unique<Program>(device_, *vk_, precision, shader);
+  if (!program) program = std::make_unique<Program>(device_, *vk_, precision, shader, scalar_layout_);
   return *program;
 }
 

@@ -26,7 +26,9 @@ enum class Shader { evaluate, write_only };
 // One precision's and shader's modules, layouts and pipelines.
 class Program {
  public:
-  Program(VkDevice device, const VolkDeviceTable& vk, Precision precision, Shader shader);
+  // scalar_layout: the device has scalarBlockLayout enabled, which the module built with
+  // BSPLINE_SCALAR_STORES (packed vec3 arrays) needs.
+  Program(VkDevice device, const VolkDeviceTable& vk, Precision precision, Shader shader, bool scalar_layout);
 
   // The pipeline for these constants, created on first use; `seconds` grows by the time its
   // creation took (0 when it existed).
@@ -39,6 +41,7 @@ class Program {
   const VolkDeviceTable* vk_;
   Owned<VkShaderModule> module_;
   Owned<VkShaderModule> blocks_module_;  // evaluate.comp with BSPLINE_VEC4_BLOCKS
+  Owned<VkShaderModule> scalar_module_;  // evaluate.comp with BSPLINE_SCALAR_STORES (scalar_layout only)
   Owned<VkDescriptorSetLayout> set_layout_;
   Owned<VkPipelineLayout> pipeline_layout_;
   std::mutex mutex_;  // guards pipelines_
@@ -47,7 +50,8 @@ class Program {
 
 class PipelineStore {
  public:
-  PipelineStore(VkDevice device, const VolkDeviceTable& vk) : device_(device), vk_(&vk) {}
+  PipelineStore(VkDevice device, const VolkDeviceTable& vk, bool scalar_layout)
+      : device_(device), vk_(&vk), scalar_layout_(scalar_layout) {}
 
   // The program of `precision` and `shader`, made on first use; it lives as long as the store.
   Program& program(Precision precision, Shader shader);
@@ -55,6 +59,7 @@ class PipelineStore {
  private:
   VkDevice device_;
   const VolkDeviceTable* vk_;
+  bool scalar_layout_;
   std::mutex mutex_;  // guards programs_
   std::map<std::pair<Precision, Shader>, std::unique_ptr<Program>> programs_;
 };

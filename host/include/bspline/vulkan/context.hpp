@@ -62,6 +62,9 @@ struct DeviceInfo {
   VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
   std::uint32_t api_version = 0;
   bool float64 = false;  // shaderFloat64 (of an adopted device: enabled by its renderer)
+  // scalarBlockLayout (VK_EXT_scalar_block_layout; of an adopted device: enabled by its
+  // renderer), which lets 3-D samples be stored as one vector each.
+  bool scalar_block_layout = false;
   VkDeviceSize max_storage_buffer_range = 0;
   VkDeviceSize min_storage_buffer_offset_alignment = 0;
   std::uint32_t max_workgroup_count_x = 0;
@@ -89,8 +92,10 @@ struct ContextOptions {
 };
 
 // A renderer's Vulkan objects, lent to a Context (which never destroys them). The queue
-// family must support compute; `float64` says whether the device was created with
-// shaderFloat64 enabled (a capability of the physical device is not enough).
+// family must support compute; `float64` and `scalar_block_layout` say whether the device was
+// created with shaderFloat64 and with VK_EXT_scalar_block_layout's scalarBlockLayout enabled (a
+// capability of the physical device is not enough; without the latter, 3-D samples are stored
+// value by value).
 struct AdoptedDevice {
   PFN_vkGetInstanceProcAddr get_instance_proc_addr = nullptr;  // the renderer's loader entry
   VkInstance instance = VK_NULL_HANDLE;
@@ -99,6 +104,7 @@ struct AdoptedDevice {
   std::uint32_t queue_family = 0;
   VkQueue queue = VK_NULL_HANDLE;
   bool float64 = false;
+  bool scalar_block_layout = false;
 };
 
 // Owns what it creates: instance, debug messenger, device; never what it adopts. Movable, not
