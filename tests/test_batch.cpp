@@ -75,7 +75,8 @@ TEST(BatchFit, TheFirstFailingCurveIsNamed) {
 }
 
 TEST_F(VulkanBatch, OneDispatchEqualsEachCurveAlone) {
-  const Curves curves = mixed_curves(50);
+  // The sanitizer build takes 28 curves, each pair of degree and dimension once.
+  const Curves curves = mixed_curves(helpers::sanitizer_build ? 28 : 50);
   const std::vector<Spline> splines = interpolate_all(curves.problems);
   for (Precision precision : precisions()) {
     Batch batch(*context_, splines, precision);
