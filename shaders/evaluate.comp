@@ -414,9 +414,12 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
             if (!place_exactly(curve, g, j, last_span, n, x, outside)) break;
           }
           write_sample(curve, g, x, outside, j, first_span, last_span, n, d, target_base, true);
-          more = next_in_span(curve, first_sample, j, last_span, n, run_end, s, g, x, outside, unplaced, run_done);
-          if (!more && !unplaced) break;  // (see the sample loop in walk_spans)
-          more = true;
+          // On while the next sample lies in span j, or is to be placed in the next pass (see the
+          // sample loop in walk_spans for the break).
+          if (!next_in_span(curve, first_sample, j, last_span, n, run_end, s, g, x, outside, unplaced, run_done) &&
+              !unplaced) {
+            break;
+          }
         }
         if (run_done) break;
         end_span = walk_spans(curve, first_sample, first_span, last_span, n, d, target_base, run_end, !end_span, s, g,
