@@ -133,9 +133,6 @@ TEST_F(Vulkan, Vec4BlocksIntoADeviceBufferAtAnOffset) {
   skip_unless_float64();
 }
 
-// The float sink gets the device's floats (f32) or the doubles rounded to float (f64): the
-// double sink's values, as floats.
-
 // Curves of d = 1..4 evaluated into a buffer (packed, and std430: d = 3 padded to 4 values), at
 // an offset that keeps each sample's values aligned (256 bytes) and at one a value past it: the
 // first stores each sample's values as one vector (d = 2 and 4; d = 3 padded, or packed where the
@@ -180,7 +177,9 @@ TEST_F(Vulkan, VectorStoresGiveTheBitsOfStoringValueByValue) {
               return values;
             };
             const std::vector<double> vectors = written(256);
-            const int width = d == 1 ? 0 : d != 3 ? static_cast<int>(d) : stride == 4 ? 4 : context_->info().scalar_block_layout ? 3 : 0;
+            // d = 3: std430's padded vec3, else packed vec3 where the device has the scalar layout.
+            const int packed3 = context_->info().scalar_block_layout ? 3 : 0;
+            const int width = d == 1 ? 0 : d != 3 ? static_cast<int>(d) : (stride == 4 ? 4 : packed3);
             EXPECT_EQ(bspline::vulkan::testing::last_job_vector_store(evaluator), width) << what;
             const std::vector<double> one_by_one = written(256 + real);
             EXPECT_EQ(bspline::vulkan::testing::last_job_vector_store(evaluator), 0) << what;

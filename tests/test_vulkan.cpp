@@ -265,6 +265,8 @@ TEST_F(Vulkan, RunLengthsGiveIdenticalResults) {
   }
 }
 
+// The float sink gets the device's floats (f32) or the doubles rounded to float (f64): the
+// double sink's values, as floats.
 TEST_F(Vulkan, FloatSinkGetsTheValuesAsFloats) {
   const std::vector<double> t = oracle::irregular_t(30, 16);
   const Spline spline = interpolate({t, oracle::random_values(30 * 3, 17), 3}, 3, Boundary::natural());
