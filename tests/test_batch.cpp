@@ -207,7 +207,8 @@ TEST_F(VulkanBatch, VectorStoresGiveTheBitsOfStoringValueByValue) {
         auto written = [&](VkDeviceSize offset) {
           std::fill(data, data + bytes, 0xA5);
           batch.evaluate_into(plan, out.handle(), offset);
-          for (VkDeviceSize at = offset + end; at < bytes; ++at) EXPECT_EQ(data[at], 0xA5) << "d " << d << " byte " << at;
+          for (VkDeviceSize at = offset + end; at < bytes; ++at)
+            EXPECT_EQ(data[at], 0xA5) << "d " << d << " byte " << at;
           return std::vector<unsigned char>(data + offset, data + offset + end);
         };
         const std::vector<unsigned char> aligned = written(0);

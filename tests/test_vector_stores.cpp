@@ -146,7 +146,8 @@ TEST_F(Vulkan, VectorStoresGiveTheBitsOfStoringValueByValue) {
   const std::size_t count = 39 * 24 + 5;
   const double a = t.front() - 1.0, b = t.back() + 1.0;
   std::vector<double> x(count);
-  for (std::size_t i = 0; i < count; ++i) x[i] = static_cast<double>(i) * ((b - a) / static_cast<double>(count - 1)) + a;
+  for (std::size_t i = 0; i < count; ++i)
+    x[i] = static_cast<double>(i) * ((b - a) / static_cast<double>(count - 1)) + a;
   x.back() = b;
   for (std::size_t d = 1; d <= 4; ++d) {
     const std::vector<double> p = oracle::random_values(40 * d, static_cast<unsigned>(32 + d));

@@ -109,7 +109,8 @@ bool has_scalar_block_layout(VkPhysicalDevice device) {
     return std::string_view(e.extensionName) == VK_EXT_SCALAR_BLOCK_LAYOUT_EXTENSION_NAME;
   });
   if (!listed || vkGetPhysicalDeviceFeatures2 == nullptr) return false;
-  VkPhysicalDeviceScalarBlockLayoutFeaturesEXT scalar{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SCALAR_BLOCK_LAYOUT_FEATURES_EXT};
+  VkPhysicalDeviceScalarBlockLayoutFeaturesEXT scalar{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SCALAR_BLOCK_LAYOUT_FEATURES_EXT};
   VkPhysicalDeviceFeatures2 features2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
   features2.pNext = &scalar;
   vkGetPhysicalDeviceFeatures2(device, &features2);
@@ -314,7 +315,8 @@ void Context::create_device() {
   device_info.queueCreateInfoCount = 1;
   device_info.pQueueCreateInfos = &queue_info;
   device_info.pEnabledFeatures = &features;
-  VkPhysicalDeviceScalarBlockLayoutFeaturesEXT scalar{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SCALAR_BLOCK_LAYOUT_FEATURES_EXT};
+  VkPhysicalDeviceScalarBlockLayoutFeaturesEXT scalar{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SCALAR_BLOCK_LAYOUT_FEATURES_EXT};
   const char* scalar_extension = VK_EXT_SCALAR_BLOCK_LAYOUT_EXTENSION_NAME;
   if (info_.scalar_block_layout) {
     scalar.scalarBlockLayout = VK_TRUE;

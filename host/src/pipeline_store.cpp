@@ -74,7 +74,7 @@ VkPipeline Program::pipeline(const Specialization& constants, double& seconds) {
   info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
   info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
   // (Without the scalar module, evaluate.comp stores a d = 3 sample's values one by one.)
-  info.stage.module = constants.vec4_blocks != 0 && blocks_module_                ? blocks_module_.get()
+  info.stage.module = constants.vec4_blocks != 0 && blocks_module_    ? blocks_module_.get()
                       : constants.vector_store == 3 && scalar_module_ ? scalar_module_.get()
                                                                       : module_.get();
   info.stage.pName = "main";
