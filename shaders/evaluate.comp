@@ -320,12 +320,10 @@ bool place_exactly(CurveRecord curve, uint g, uint j, uint last_span, int n, ino
 
 // The span loop of evaluate_run: sample g at x, in span j where `inside`, and the run's samples
 // after it while they lie in span j or follow it from span to span (next_span), up to WALK
-// knots without a sample; returns whether it stepped into float32's last span (its samples are
-// then the end loop's, the first placed there: `unplaced`).
-bool walk_spans(CurveRecord curve, uint first_sample, uint first_span, uint last_span, int n, int d, uint target_base,
+// knots without a sample; float32 stops before its last span (its samples are the end loop's).
+void walk_spans(CurveRecord curve, uint first_sample, uint first_span, uint last_span, int n, int d, uint target_base,
                 int run_end, bool inside, inout int s, inout uint g, inout REAL x, inout bool outside, inout uint j,
                 inout uint cached_span, inout bool unplaced, inout bool run_done) {
-  const uint searched = j;
   for (int walked = 0;;) {  // one span per pass
     const bool wrote = inside;
     // One sample per pass, x in span j (or NaN). A lane leaves at the break, in the pass that
@@ -342,20 +340,16 @@ bool walk_spans(CurveRecord curve, uint first_sample, uint first_span, uint last
     }
     // The sample lies past span j: step on, up to WALK knots without a sample, else search.
     if (wrote) walked = 0;
-    if (run_done || j == last_span || !(x >= span_end(n)) || walked == WALK) break;
+    const bool into_an_end = TAYLOR_ENDS && j + 1u == last_span;
+    if (run_done || j == last_span || into_an_end || !(x >= span_end(n)) || walked == WALK) break;
     ++walked;
     follow_frame(remainders[0]);
     ++j;
     next_span(curve, j, n, d);
     cached_span = j;
     x = stepped_position(curve, g, j, x, outside);
-    // x >= span_begin(n), the knot just passed. float32's last span leaves the loop (in the next
-    // pass: a break here would cost every step a masked copy of what it wrote).
-    inside = TAYLOR_ENDS ? x < span_end(n) && j != last_span : x < span_end(n) || j == last_span;
+    inside = x < span_end(n) || j == last_span;  // x >= span_begin(n), the knot just passed
   }
-  const bool into_last = TAYLOR_ENDS && j == last_span && j != searched;
-  if (into_last) unplaced = EXPLICIT == 0;  // (stepped_position placed an explicit t exactly)
-  return into_last;
 }
 
 // Samples s_begin .. s_end - 1 of an invocation's RUN (sample_of), one at a time.
@@ -397,35 +391,28 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
       bool run_done = false;
       bool unplaced = false;
       // float32's end spans, one sample per pass: their Taylor pieces, the extrapolation rules
-      // and the samples a step cannot place (placed exactly). In a loop of their own, and not in
-      // the span loop (walk_spans), which holds the interior spans only: lavapipe runs a loop's
-      // body at least once each time it reaches the loop, masked for the lanes that do not need
-      // it, and the span loop is where sorted samples spend their time. A stretch is the end
-      // span the search found, then the interior spans after it; a step into the last span
-      // begins another stretch (not another search, whose pass every lane would wait for).
-      bool end_span = TAYLOR_ENDS && (j == first_span || j == last_span);
-      for (;;) {  // one stretch per pass
+      // and the samples a step cannot place (placed exactly). Here, once per search, and not in
+      // the span loop (walk_spans), which holds the interior spans only (a step into the last
+      // span searches): lavapipe runs a loop's body at least once each time it reaches the loop,
+      // masked for the lanes that do not need it, and the span loop is where sorted samples
+      // spend their time. (Each loop level also costs its pipeline's creation tens of
+      // milliseconds on lavapipe, whatever it holds.)
+      const bool end_span = TAYLOR_ENDS && (j == first_span || j == last_span);
 #ifndef BSPLINE_FLOAT64
-        if (end_span) load_end_piece(curve, j, last_span, n, d);
+      if (end_span) load_end_piece(curve, j, last_span, n, d);
 #endif
-        for (bool more = end_span; more;) {
-          if (unplaced) {  // placed exactly here, before it is written
-            unplaced = false;
-            if (!place_exactly(curve, g, j, last_span, n, x, outside)) break;
-          }
-          write_sample(curve, g, x, outside, j, first_span, last_span, n, d, target_base, true);
-          // On while the next sample lies in span j, or is to be placed in the next pass (see the
-          // sample loop in walk_spans for the break).
-          if (!next_in_span(curve, first_sample, j, last_span, n, run_end, s, g, x, outside, unplaced, run_done) &&
-              !unplaced) {
-            break;
-          }
+      for (bool more = end_span; more;) {
+        write_sample(curve, g, x, outside, j, first_span, last_span, n, d, target_base, true);
+        more = next_in_span(curve, first_sample, j, last_span, n, run_end, s, g, x, outside, unplaced, run_done);
+        if (unplaced) {
+          unplaced = false;
+          more = place_exactly(curve, g, j, last_span, n, x, outside);
         }
-        if (run_done) break;
-        end_span = walk_spans(curve, first_sample, first_span, last_span, n, d, target_base, run_end, !end_span, s, g,
-                              x, outside, j, cached_span, unplaced, run_done);
-        if (run_done || !end_span) break;
+        if (!more) break;  // (see the sample loop in walk_spans)
       }
+      if (run_done) break;
+      walk_spans(curve, first_sample, first_span, last_span, n, d, target_base, run_end, !end_span, s, g, x, outside, j,
+                 cached_span, unplaced, run_done);
       if (run_done) break;
     }
     if (BATCH == 0 || s >= RUN) return;
