@@ -395,8 +395,7 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
       // the span loop (walk_spans), which holds the interior spans only (a step into the last
       // span searches): lavapipe runs a loop's body at least once each time it reaches the loop,
       // masked for the lanes that do not need it, and the span loop is where sorted samples
-      // spend their time. (Each loop level also costs its pipeline's creation tens of
-      // milliseconds on lavapipe, whatever it holds.)
+      // spend their time.
       const bool end_span = TAYLOR_ENDS && (j == first_span || j == last_span);
 #ifndef BSPLINE_FLOAT64
       if (end_span) load_end_piece(curve, j, last_span, n, d);
