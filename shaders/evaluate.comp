@@ -329,7 +329,7 @@ void walk_spans(CurveRecord curve, uint first_sample, uint first_span, uint last
     // One sample per pass, x in span j (or NaN). A lane leaves at the break, in the pass that
     // writes its last sample here: on lavapipe a loop left only by its condition at the top
     // runs one more pass (masked, every lane's) before it sees that no lane goes on.
-    for (bool more = inside; more;) {
+    for (; inside;) {
       write_sample(curve, g, x, outside, j, first_span, last_span, n, d, target_base, false);
       if (!next_in_span(curve, first_sample, j, last_span, n, run_end, s, g, x, outside, unplaced, run_done)) break;
     }

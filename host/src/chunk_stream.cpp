@@ -121,8 +121,7 @@ void ChunkStream::run(const CurveJob& job, std::span<const double> positions, co
   const DispatchShape shape =
       dispatcher_->shape(false, dispatcher_->lanes(job.samples, job.curve->intervals, !job.explicit_positions), job.samples, 0);
   const Specialization constants = specialization({&job, 1}, shape);
-  stats_->vec4_blocks = constants.vec4_blocks != 0;
-  stats_->vector_store = constants.vector_store;
+  stats_->note_stores(constants);
   try {
     for (std::size_t first = 0; first < job.samples; first += chunk_samples_) {
       Slot& slot = *slots_[next_slot];

@@ -23,6 +23,11 @@ namespace bspline::vulkan::detail {
 struct Stats : EvaluatorStats {
   bool vec4_blocks = false;
   int vector_store = 0;
+  // Notes how a job with these constants stores its samples.
+  void note_stores(const Specialization& constants) {
+    vec4_blocks = constants.vec4_blocks != 0;
+    vector_store = constants.vector_store;
+  }
 };
 
 // The caller's sink: one of the two.

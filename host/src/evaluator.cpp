@@ -141,8 +141,7 @@ Placement Evaluator::record(VkCommandBuffer command, const RecordTarget& target,
                                   .count = count,
                                   .target_base = bound.target_base};
   dispatcher.record(command, bound.set, dispatch, barriers);
-  impl_->stats.vec4_blocks = dispatch.constants.vec4_blocks != 0;
-  impl_->stats.vector_store = dispatch.constants.vector_store;
+  impl_->stats.note_stores(dispatch.constants);
   impl_->stats.pipeline_seconds = dispatcher.pipeline_seconds();
   return where;
 }
