@@ -43,6 +43,16 @@ inline std::string degrees_left_out(int first, int last) {
   return text;
 }
 
+// The positions of the evaluators' uniform grid of `count` >= 2 samples over [a, b], as
+// Spline::evaluate_grid places them: i * ((b - a) / (count - 1)) + a, the last exactly b.
+inline std::vector<double> uniform_grid(std::size_t count, double a, double b) {
+  std::vector<double> t(count);
+  const double step = (b - a) / static_cast<double>(count - 1);
+  for (std::size_t i = 0; i < count; ++i) t[i] = static_cast<double>(i) * step + a;
+  t.back() = b;
+  return t;
+}
+
 // The values with the last point set to the first: p_m = p_0, as periodic problems need.
 inline std::vector<double> closed(std::vector<double> p, std::size_t d) {
   std::copy_n(p.begin(), d, p.end() - static_cast<std::ptrdiff_t>(d));

@@ -11,6 +11,7 @@
 #include "bspline/interpolate.hpp"
 #include "bspline/vulkan/batch.hpp"
 #include "bspline/vulkan/evaluator.hpp"
+#include "helpers.hpp"
 #include "vulkan_fixture.hpp"
 
 using namespace bspline;
@@ -42,13 +43,6 @@ double relative_error(const std::vector<double>& device, const std::vector<doubl
   return worst / scale;
 }
 
-std::vector<double> grid(std::size_t count, double a, double b) {
-  std::vector<double> t(count);
-  for (std::size_t i = 0; i < count; ++i) t[i] = static_cast<double>(i) * ((b - a) / static_cast<double>(count - 1)) + a;
-  t.back() = b;
-  return t;
-}
-
 struct Case {
   std::size_t m, d;
   int degree;
@@ -59,11 +53,13 @@ struct Case {
 }  // namespace
 
 TEST_F(Vulkan, SparseHighDegreeAndWideJobsMatchTheCpu) {
-  const Case cases[] = {{100000, 8, 7, 1000, false}, {100000, 3, 13, 3000, false}, {42, 3, 13, 100000, true},
+  const Case cases[] = {{100000, 8, 7, 1000, false},
+                        {100000, 3, 13, 3000, false},
+                        {42, 3, 13, 100000, true},
                         {2000, 20, 15, 1000, false}};
   for (const Case& c : cases) {
     const Spline spline = smooth_spline(c.m, c.d, c.degree, 7);
-    std::vector<double> t = grid(c.samples, spline.domain_begin() - 2, spline.domain_end() + 2);
+    std::vector<double> t = helpers::uniform_grid(c.samples, spline.domain_begin() - 2, spline.domain_end() + 2);
     if (c.random_positions) {
       std::mt19937_64 random(11);
       std::uniform_real_distribution<double> where(spline.domain_begin() - 2, spline.domain_end() + 2);
@@ -74,7 +70,8 @@ TEST_F(Vulkan, SparseHighDegreeAndWideJobsMatchTheCpu) {
     for (Precision precision : {Precision::f64, Precision::f32}) {
       Evaluator evaluator(*context_, spline, precision);
       std::vector<double> device;
-      const auto keep = SampleSink([&](std::size_t, std::span<const double> v) { device.insert(device.end(), v.begin(), v.end()); });
+      const auto keep =
+          SampleSink([&](std::size_t, std::span<const double> v) { device.insert(device.end(), v.begin(), v.end()); });
       if (c.random_positions) {
         evaluator.evaluate_at(t, 0, Extrapolation::extend, keep);
       } else {
@@ -99,7 +96,8 @@ TEST_F(Vulkan, WideHighDegreeBatchesMatchTheCpu) {
   BatchPlacement placement;
   const std::vector<double> values = batch.evaluate(requests, 0, {}, &placement);
   for (std::size_t i = 0; i < splines.size(); ++i) {
-    const std::vector<double> t = grid(requests[i].count, splines[i].domain_begin(), splines[i].domain_end());
+    const std::vector<double> t =
+        helpers::uniform_grid(requests[i].count, splines[i].domain_begin(), splines[i].domain_end());
     std::vector<double> cpu(t.size() * 64);
     splines[i].evaluate(t, cpu);
     const auto first = values.begin() + static_cast<std::ptrdiff_t>(placement.positions[i]);

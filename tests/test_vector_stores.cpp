@@ -65,10 +65,7 @@ TEST_F(Vulkan, Vec4BlocksGiveTheSameBitsAsOneSampleAtATime) {
   const std::size_t count = 59 * 80 + 37;
   const double a = t.front();
   const double b = t.back();
-  std::vector<double> x(count);
-  for (std::size_t i = 0; i < count; ++i)
-    x[i] = static_cast<double>(i) * ((b - a) / static_cast<double>(count - 1)) + a;
-  x.back() = b;
+  const std::vector<double> x = helpers::uniform_grid(count, a, b);
   for (int degree : {1, 2, 3, 5}) {
     const Spline spline = interpolate({t, p, 1}, degree, clamped_for(degree, 1));
     for (Precision precision : precisions()) {
@@ -145,10 +142,7 @@ TEST_F(Vulkan, VectorStoresGiveTheBitsOfStoringValueByValue) {
   const std::vector<double> t = oracle::irregular_t(40, 31);
   const std::size_t count = 39 * 24 + 5;
   const double a = t.front() - 1.0, b = t.back() + 1.0;
-  std::vector<double> x(count);
-  for (std::size_t i = 0; i < count; ++i)
-    x[i] = static_cast<double>(i) * ((b - a) / static_cast<double>(count - 1)) + a;
-  x.back() = b;
+  const std::vector<double> x = helpers::uniform_grid(count, a, b);
   for (std::size_t d = 1; d <= 4; ++d) {
     const std::vector<double> p = oracle::random_values(40 * d, static_cast<unsigned>(32 + d));
     for (int degree : {2, 5}) {

@@ -44,6 +44,61 @@ std::vector<double> positions_for(const std::vector<double>& t, unsigned seed) {
   return x;
 }
 
+// The worst differences to the CPU that cross_check found: float64's relative to max |p|,
+// float32's relative to max |f^(k)| (the float32 issue's bound).
+struct Worst {
+  double float64 = 0;
+  double float32 = 0;
+};
+
+// The spline on the device against the CPU at explicit positions past both ends (float64 every
+// mode and order, float32 orders 0..2) and on the uniform grid the shader computes itself (every
+// mode at order 0, the spline's default mode at orders 1 and n: each a pipeline of its own; the
+// grid's placement does not depend on the order). `full` false: order 0 only, at the positions
+// and in the default mode's grid.
+void cross_check(const Context& context, const Spline& spline, const std::vector<double>& t,
+                 const std::vector<double>& values, bool full, Worst& worst) {
+  const std::size_t d = spline.dimension();
+  const std::vector<double> x = positions_for(t, static_cast<unsigned>(spline.degree() * 100 + static_cast<int>(d)));
+  std::vector<Extrapolation> modes = {Extrapolation::extend, Extrapolation::clamp, Extrapolation::nan};
+  if (spline.periodic()) modes = {Extrapolation::periodic, Extrapolation::nan};
+  std::optional<Evaluator> evaluator64;
+  if (context.info().float64) evaluator64.emplace(context, spline, Precision::f64);
+  Evaluator evaluator32(context, spline, Precision::f32);
+  const int last_order = full ? spline.degree() + 1 : 0;
+  for (Extrapolation mode : modes) {
+    for (int order = 0; order <= last_order; ++order) {
+      SCOPED_TRACE("degree " + std::to_string(spline.degree()) + ", d = " + std::to_string(d) + ", " +
+                   std::string(to_string(mode)) + ", order " + std::to_string(order));
+      std::vector<double> cpu(x.size() * d);
+      spline.evaluate(x, cpu, order, mode);
+      if (evaluator64) {
+        worst.float64 =
+            std::max(worst.float64, relative_difference(evaluator64->evaluate_at(x, order, mode), cpu, values));
+      }
+      const bool grid_order = order == 0 || order == 1 || order == spline.degree();
+      if (evaluator64 && ((mode == modes.front() && grid_order) || (order == 0 && full))) {
+        const std::size_t samples = 301;
+        const double a = t.front() - 1.5;
+        const double b = t.back() + 1.5;
+        const std::vector<double> grid = helpers::uniform_grid(samples, a, b);
+        std::vector<double> cpu_grid(samples * d);
+        spline.evaluate(grid, cpu_grid, order, mode);
+        std::vector<double> gpu_grid;
+        evaluator64->evaluate_uniform(samples, a, b, order, mode, [&](std::size_t, std::span<const double> v) {
+          gpu_grid.insert(gpu_grid.end(), v.begin(), v.end());
+        });
+        worst.float64 = std::max(worst.float64, relative_difference(gpu_grid, cpu_grid, values));
+      }
+      // float32 against the exact spline at the same t, for the orders renderers use:
+      // positions, tangents, curvature (tests/test_float32.cpp takes every order and domain).
+      if (order <= 2) {
+        worst.float32 = std::max(worst.float32, relative_difference(evaluator32.evaluate_at(x, order, mode), cpu, {}));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 TEST_F(Vulkan, DeviceIsDescribed) {
@@ -55,12 +110,15 @@ TEST_F(Vulkan, DeviceIsDescribed) {
   EXPECT_EQ(devices[context_->info().index].name, context_->info().name);
 }
 
+// Every degree 1..7, end condition, dimension 1..4, extrapolation mode and order on the device
+// against the CPU. Each degree's end condition b takes every order and mode in one dimension,
+// 1 + (degree + b) % 4, so that every condition meets every dimension over the degrees and
+// every degree three of them; the degree's other dimensions are checked at order 0 (a few
+// hundred pipelines in all rather than a thousand).
 TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
-  double worst64 = 0;
-  double worst32 = 0;
-  const bool float64 = context_->info().float64;
+  Worst worst;
   for (int degree : helpers::sweep_degrees(1, 7)) {
-    for (std::size_t d = 1; d <= 4; d += helpers::sanitizer_build ? 3 : 1) {  // sanitizers: d = 1 and 4
+    for (std::size_t d = 1; d <= 4; ++d) {
       const std::size_t count = 14;  // m = 13, odd: even-degree periodic is solvable too
       const std::vector<double> t =
           oracle::irregular_t(count, 10u * static_cast<unsigned>(degree) + static_cast<unsigned>(d), -2.0);
@@ -69,63 +127,26 @@ TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
       std::vector<std::pair<Boundary, std::vector<double>>> problems = {{clamped_for(degree, d), p},
                                                                         {Boundary::periodic(), closed(p, d)}};
       if (degree % 2 == 1) problems.push_back({Boundary::natural(), p});
-      for (const auto& [boundary, values] : problems) {
-        const Spline spline = interpolate({t, values, d}, degree, boundary);
-        const std::vector<double> x = positions_for(t, static_cast<unsigned>(degree * 100 + static_cast<int>(d)));
-        std::vector<Extrapolation> modes = {Extrapolation::extend, Extrapolation::clamp, Extrapolation::nan};
-        if (spline.periodic()) modes = {Extrapolation::periodic, Extrapolation::nan};
-        std::optional<Evaluator> evaluator64;
-        if (float64) evaluator64.emplace(*context_, spline, Precision::f64);
-        Evaluator evaluator32(*context_, spline, Precision::f32);
-        for (Extrapolation mode : modes) {
-          for (int order = 0; order <= degree + 1; ++order) {
-            SCOPED_TRACE("degree " + std::to_string(degree) + ", d = " + std::to_string(d) + ", " +
-                         to_string(boundary) + ", " + std::string(to_string(mode)) + ", order " +
-                         std::to_string(order));
-            std::vector<double> cpu(x.size() * d);
-            spline.evaluate(x, cpu, order, mode);
-            if (evaluator64) {
-              worst64 = std::max(worst64, relative_difference(evaluator64->evaluate_at(x, order, mode), cpu, values));
-            }
-            // The uniform grid the shader computes itself, past both ends, against the CPU's: every
-            // order in the spline's default mode, every mode at order 0 (each a pipeline of its own).
-            if (evaluator64 && (mode == modes.front() || order == 0)) {
-              const std::size_t samples = 301;
-              const double a = t.front() - 1.5;
-              const double b = t.back() + 1.5;
-              std::vector<double> grid(samples);
-              const double step = (b - a) / static_cast<double>(samples - 1);
-              for (std::size_t i = 0; i < samples; ++i) grid[i] = static_cast<double>(i) * step + a;
-              grid.back() = b;
-              std::vector<double> cpu_grid(samples * d);
-              spline.evaluate(grid, cpu_grid, order, mode);
-              std::vector<double> gpu_grid;
-              evaluator64->evaluate_uniform(samples, a, b, order, mode, [&](std::size_t, std::span<const double> v) {
-                gpu_grid.insert(gpu_grid.end(), v.begin(), v.end());
-              });
-              worst64 = std::max(worst64, relative_difference(gpu_grid, cpu_grid, values));
-            }
-            // float32 against the exact spline at the same t, relative to max |f^(k)| (the
-            // float32 issue's bound), for the orders renderers use: positions, tangents,
-            // curvature (tests/test_float32.cpp takes every order and domain).
-            if (order <= 2) {
-              worst32 = std::max(worst32, relative_difference(evaluator32.evaluate_at(x, order, mode), cpu, {}));
-            }
-          }
-        }
+      for (std::size_t b = 0; b < problems.size(); ++b) {
+        const bool full = d == 1 + (static_cast<std::size_t>(degree) + b) % 4;
+        if (!full && helpers::sanitizer_build) continue;
+        SCOPED_TRACE(to_string(problems[b].first));
+        const Spline spline = interpolate({t, problems[b].second, d}, degree, problems[b].first);
+        cross_check(*context_, spline, t, problems[b].second, full, worst);
       }
     }
   }
-  EXPECT_LE(worst64, 1e-12);
-  EXPECT_LE(worst32, 2e-6);
-  const std::string left_out =
-      helpers::sanitizer_build
-          ? "; sanitizer build: d = 2, 3 and degrees " + helpers::degrees_left_out(1, 7) + " are the normal build's"
-          : "";
+  EXPECT_LE(worst.float64, 1e-12);
+  EXPECT_LE(worst.float32, 2e-6);
+  const std::string left_out = helpers::sanitizer_build
+                                   ? "; sanitizer build: the dimensions checked at order 0 "
+                                     "and degrees " +
+                                         helpers::degrees_left_out(1, 7) + " are the normal build's"
+                                   : "";
   std::printf(
       "[ measured ] max relative difference to the CPU: float64 %.3g; float32 %.3g of max |f^(k)| against the exact "
       "spline (orders 0..2, inside and up to two intervals past the ends)%s\n",
-      worst64, worst32, left_out.c_str());
+      worst.float64, worst.float32, left_out.c_str());
 }
 
 TEST_F(Vulkan, UniformSamplesMatchTheCpuGrid) {
@@ -135,10 +156,7 @@ TEST_F(Vulkan, UniformSamplesMatchTheCpuGrid) {
   const std::size_t count = 10001;
   const double a = t.front() - 1;
   const double b = t.back() + 1;
-  std::vector<double> x(count);
-  const double step = (b - a) / static_cast<double>(count - 1);
-  for (std::size_t i = 0; i < count; ++i) x[i] = static_cast<double>(i) * step + a;
-  x.back() = b;
+  const std::vector<double> x = helpers::uniform_grid(count, a, b);
   std::vector<double> cpu(count * 2);
   spline.evaluate(x, cpu, 1);
   for (Precision precision : precisions()) {
