@@ -335,7 +335,8 @@ void walk_spans(CurveRecord curve, uint first_sample, uint first_span, uint last
     }
     if (EXPLICIT != 0 && unplaced) {  // float32: the explicit t the step did not place, placed exactly
       unplaced = false;
-      inside = place_exactly(curve, g, j, last_span, n, x, outside);
+      x = interior_position(curve, g, j, x);
+      inside = span_holds(x, outside, j, last_span, n);
       if (inside) continue;
     }
     // The sample lies past span j: step on, up to WALK knots without a sample, else search.
@@ -347,8 +348,10 @@ void walk_spans(CurveRecord curve, uint first_sample, uint first_span, uint last
     ++j;
     next_span(curve, j, n, d);
     cached_span = j;
-    x = stepped_position(curve, g, j, x, outside);
-    inside = x < span_end(n) || j == last_span;  // x >= span_begin(n), the knot just passed
+    x = interior_position(curve, g, j, x);
+    // A grid's x >= span_begin(n), the knot just passed; an explicit t, placed without the
+    // rule, may lie anywhere (its rule's position did not).
+    inside = EXPLICIT != 0 ? span_holds(x, outside, j, last_span, n) : x < span_end(n) || j == last_span;
   }
 }
 

@@ -86,7 +86,7 @@ REAL block_position(CurveRecord curve, uint g) {
 void split_step(CurveRecord curve) {}
 void follow_frame(REAL remainder) {}
 REAL rebase(CurveRecord curve, uint g, uint j, REAL x, inout bool outside) { return x; }
-REAL stepped_position(CurveRecord curve, uint g, uint j, REAL x, inout bool outside) { return x; }
+REAL interior_position(CurveRecord curve, uint g, uint j, REAL x) { return x; }
 
 // Searches sample g's span, loads it into the cache unless it is there, and gives its position.
 uint locate(CurveRecord curve, uint g, int n, int d, uint first_span, uint last_span, inout uint cached_span,
@@ -228,12 +228,15 @@ REAL rebase(CurveRecord curve, uint g, uint j, REAL x, inout bool outside) {
   return place_in_span(curve, g, j, t, moved);
 }
 
-// Sample g in span j's frame after the cache stepped from span j - 1 to the interior span j:
-// inside the domain no rule moves a sample, so a grid's follows from the anchor whatever the
-// mode; an explicit t is placed exactly.
-REAL stepped_position(CurveRecord curve, uint g, uint j, REAL x, inout bool outside) {
+// Sample g in the frame of the interior span j (after a step, or where the step did not place
+// an explicit t): inside the domain no rule moves a sample, so a grid's follows from the anchor
+// whatever the mode, and an explicit t is placed exactly without the rule. A sample outside
+// the domain does not lie in span j, so the caller searches again, and locate() applies the
+// rule. (Every call of exact_position is a copy of the rules' code, which lavapipe compiles for
+// every pipeline, taken or not.)
+REAL interior_position(CurveRecord curve, uint g, uint j, REAL x) {
   if (EXPLICIT == 0) return anchored_position(g);
-  return rebase(curve, g, j, x, outside);
+  return pair_sum(positions[g], -knot_pair(curve.knot_base + j)).x;
 }
 
 // Searches sample g's span, loads it into the cache unless it is there, and gives its position.
