@@ -30,6 +30,11 @@ if(BSPLINE_SANITIZE OR BSPLINE_FUZZ)
                       -fno-omit-frame-pointer -UNDEBUG)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
+if(BSPLINE_SANITIZE)
+  # -O1 with line tables only (-g1), whatever the build type: the sanitizers' advice, and their
+  # reports keep every file and line, at about a third of the compile time of -O2 -g.
+  add_compile_options(-O1 -g1)
+endif()
 if(BSPLINE_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "BSPLINE_FUZZ needs clang (CXX=clang++ CC=clang) for libFuzzer")
