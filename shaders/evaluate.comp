@@ -349,9 +349,9 @@ void walk_spans(CurveRecord curve, uint first_sample, uint first_span, uint last
     next_span(curve, j, n, d);
     cached_span = j;
     x = interior_position(curve, g, j, x);
-    // A grid's x >= span_begin(n), the knot just passed; an explicit t, placed without the
-    // rule, may lie anywhere (its rule's position did not).
-    inside = EXPLICIT != 0 ? span_holds(x, outside, j, last_span, n) : x < span_end(n) || j == last_span;
+    // A grid's x >= span_begin(n), the knot just passed. An explicit t, placed without the rule,
+    // may lie before it too (one the rule moved past the knot), and then the loop searches.
+    inside = EXPLICIT != 0 ? span_holds(x, outside, j, last_span, n) : (x < span_end(n) || j == last_span);
   }
 }
 
