@@ -400,9 +400,8 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
       // masked for the lanes that do not need it, and the span loop is where sorted samples
       // spend their time.
       const bool end_span = TAYLOR_ENDS && (j == first_span || j == last_span);
-#ifndef BSPLINE_FLOAT64
+#ifndef BSPLINE_FLOAT64  // (float64 has no end loop: lavapipe would compile its copy of the sample's code)
       if (end_span) load_end_piece(curve, j, last_span, n, d);
-#endif
       for (bool more = end_span; more;) {
         write_sample(curve, g, x, outside, j, first_span, last_span, n, d, target_base, true);
         more = next_in_span(curve, first_sample, j, last_span, n, run_end, s, g, x, outside, unplaced, run_done);
@@ -413,6 +412,7 @@ void evaluate_run(uint first_sample, int s_begin, int s_end) {
         if (!more) break;  // (see the sample loop in walk_spans)
       }
       if (run_done) break;
+#endif
       walk_spans(curve, first_sample, first_span, last_span, n, d, target_base, run_end, !end_span, s, g, x, outside, j,
                  cached_span, unplaced, run_done);
       if (run_done) break;
