@@ -112,9 +112,9 @@ TEST_F(Vulkan, DeviceIsDescribed) {
 
 // Every degree 1..7, end condition, dimension 1..4, extrapolation mode and order on the device
 // against the CPU. Each degree's end condition b takes every order and mode in one dimension,
-// 1 + (degree + b) % 4, so that every condition meets every dimension over the degrees and
-// every degree three of them; the degree's other dimensions are checked at order 0 (a few
-// hundred pipelines in all rather than a thousand).
+// 1 + (degree + b) % 4, so that every condition meets every dimension over the degrees (an odd
+// degree's three conditions three dimensions, an even degree's two conditions two); the degree's
+// other dimensions are checked at order 0 (a few hundred pipelines in all rather than a thousand).
 TEST_F(Vulkan, MatchesTheCpuForEveryDegreeConditionDimensionAndOrder) {
   Worst worst;
   for (int degree : helpers::sweep_degrees(1, 7)) {
