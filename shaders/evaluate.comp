@@ -299,7 +299,7 @@ bool span_holds(REAL x, bool outside, uint j, uint last_span, int n) {
 
 // The run's next sample (s, g) and its position x: whether it lies in span j (or gets NaN) on
 // the same curve. run_done: the run ends here; unplaced: the step did not place it (float32:
-// place_exactly does).
+// place_exactly or interior_position does).
 bool next_in_span(CurveRecord curve, uint first_sample, uint j, uint last_span, int n, int run_end, inout int s,
                   inout uint g, inout REAL x, inout bool outside, out bool unplaced, out bool run_done) {
   ++s;
@@ -311,12 +311,14 @@ bool next_in_span(CurveRecord curve, uint first_sample, uint j, uint last_span, 
   return !unplaced && span_holds(x, outside, j, last_span, n);
 }
 
-// float32: sample g, which the step left unplaced, placed exactly in span j's frame (rebase);
-// whether span j holds it.
+#ifndef BSPLINE_FLOAT64
+// float32's end loop: sample g, which the step left unplaced, placed exactly in span j's frame
+// (rebase); whether span j holds it.
 bool place_exactly(CurveRecord curve, uint g, uint j, uint last_span, int n, inout REAL x, inout bool outside) {
   x = rebase(curve, g, j, x, outside);
   return span_holds(x, outside, j, last_span, n);
 }
+#endif
 
 // The span loop of evaluate_run: sample g at x, in span j where `inside`, and the run's samples
 // after it while they lie in span j or follow it from span to span (next_span), up to WALK

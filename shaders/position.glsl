@@ -85,7 +85,6 @@ REAL block_position(CurveRecord curve, uint g) {
 // frame does).
 void split_step(CurveRecord curve) {}
 void follow_frame(REAL remainder) {}
-REAL rebase(CurveRecord curve, uint g, uint j, REAL x, inout bool outside) { return x; }
 REAL interior_position(CurveRecord curve, uint g, uint j, REAL x) { return x; }
 
 // Searches sample g's span, loads it into the cache unless it is there, and gives its position.
@@ -201,8 +200,8 @@ REAL anchored_position(uint g) {
 
 // Sample g's position in span j's frame from the anchor: a few float operations, all a sample
 // costs. `unplaced` where that does not hold (the sample leaves the cached spans, is the grid's
-// last or explicit, or the anchor moved): the caller then places it with rebase(), outside its
-// loop over samples (lavapipe would run the exact placement for every sample otherwise, taken
+// last or explicit, or the anchor moved): the caller then places it with rebase() or
+// interior_position(), outside its loop over samples (lavapipe would run the exact placement for every sample otherwise, taken
 // or not).
 REAL span_position(CurveRecord curve, uint g, uint j, uint last_span, out bool outside, out bool unplaced) {
   outside = false;
