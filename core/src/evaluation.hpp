@@ -34,16 +34,23 @@ struct Job {
 // Samples are evaluated side by side in Blocks (vector_clones.hpp). A run's blocks share one
 // knot span; evaluate_blocks' may straddle two.
 
-// The last step of every block: value[l * d + k] = sum_r coefficient(r * d + k) N[r] lane l's,
-// for lanes l < lanes (one vector store where FixedDimension is 1 and the block is whole).
-// coefficient(i) is coefficient i of the span: a double, or a Block of each lane's own.
-template <std::size_t FixedDimension, typename Coefficient>
-[[gnu::always_inline]] inline void write_sums(const Block* N, int n, std::size_t d, const Coefficient& coefficient,
-                                              std::size_t lanes, double* value) {
+// Component k of a block's values: sum_r coefficient(r * d + k) N[r], lane by lane.
+// coefficient(i) is coefficient i of the span.
+template <typename Coefficient>
+[[gnu::always_inline]] inline Block weighted_sum(const Block* N, int n, std::size_t d, std::size_t k,
+                                                 const Coefficient& coefficient) {
+  Block sum{};
+  for (int r = 0; r <= n; ++r) sum += coefficient(static_cast<std::size_t>(r) * d + k) * N[static_cast<std::size_t>(r)];
+  return sum;
+}
+
+// The last step of every block: value[l * d + k] = component(k) lane l's, for lanes l < lanes
+// (one vector store where FixedDimension is 1 and the block is whole).
+template <std::size_t FixedDimension, typename Component>
+[[gnu::always_inline]] inline void store_block(std::size_t d, const Component& component, std::size_t lanes,
+                                               double* value) {
   for (std::size_t k = 0; k < d; ++k) {
-    Block sum{};
-    for (int r = 0; r <= n; ++r)
-      sum += coefficient(static_cast<std::size_t>(r) * d + k) * N[static_cast<std::size_t>(r)];
+    const Block sum = component(k);
     if (FixedDimension == 1 && lanes == block_lanes) {
       std::memcpy(value, &sum, sizeof sum);
     } else {
@@ -70,26 +77,14 @@ BSPLINE_VECTOR_CLONES void evaluate_run(const Job& job, std::size_t j, const Spa
     Block t;
     for (std::size_t l = 0; l < block_lanes; ++l) t[l] = x[first + (l < lanes ? l : 0)];  // spare lanes: a copy
     basis_functions_with<FixedDegree>(job.knots, n, j, level_of, t, job.order, std::span<Block>(N));
-    write_sums<0>(
-        N.data(), n, d, [&](std::size_t i) __attribute__((always_inline)) { return cj[i]; }, lanes, value + first * d);
+    const auto coefficient = [&](std::size_t i) __attribute__((always_inline)) { return cj[i]; };
+    store_block<0>(
+        d, [&](std::size_t k) __attribute__((always_inline)) { return weighted_sum(N.data(), n, d, k, coefficient); },
+        lanes, value + first * d);
   }
 }
 
-// A block's view of two adjacent spans j and j + 1: lane l takes span j + 1's knot, reciprocal
-// or coefficient where next[l] is set, span j's elsewhere.
 using Mask = std::int64_t __attribute__((vector_size(block_lanes * sizeof(double))));
-[[gnu::always_inline]] inline Block select(const Mask& next, double in_next, double in_here) {
-  const Block a = Block{} + in_next;
-  const Block b = Block{} + in_here;
-  return next ? a : b;
-}
-// The knots l_{j+k}, k in [1 - n, n], and the reciprocals of span j, each lane's own.
-struct StraddlingSpans {
-  std::array<Block, 2 * max_degree> knots;
-  std::array<Block, reciprocal_count(max_degree)> levels;
-  int n;
-  const Block& operator[](int k) const { return knots[static_cast<std::size_t>(k + n - 1)]; }
-};
 
 // Whether any / every lane of m is set, without a branch per lane.
 inline bool any_lane(const Mask& m) {
@@ -103,11 +98,16 @@ inline bool every_lane(const Mask& m) {
   return all != 0;
 }
 
+// How far ahead of a block its samples are asked for (doubles): sorted samples are a stream,
+// but the processor's own prefetcher does not always run ahead of it (on some virtual machines
+// each page's first loads wait on memory).
+constexpr std::size_t stream_ahead = 256;
+
 // Sorted samples in whole blocks of block_lanes consecutive samples, starting at x[0] in span
 // j, for as long as each block lies inside spans j and j + 1 (both inside the domain, so no
-// extrapolation rule applies): each lane runs the triangle with its own span's knots,
-// reciprocals and coefficients, the arithmetic of one double (so the bits of evaluate_run),
-// while dense samples keep every lane busy across span boundaries. Moves j along (the
+// extrapolation rule applies): each lane gets the value of its own span's knots, reciprocals
+// and coefficients, the arithmetic of one double (so the bits of evaluate_run), while dense
+// samples keep every lane busy across span boundaries. Moves j along (the
 // table's reciprocals, divided a block of spans at a time, follow it); returns the samples
 // written, a multiple of block_lanes (0 where the first block does not qualify: the caller's
 // path takes that sample). Precondition: order <= degree.
@@ -119,13 +119,12 @@ BSPLINE_VECTOR_CLONES std::size_t evaluate_blocks(const Job& job, ReciprocalTabl
   const std::size_t d = FixedDimension > 0 ? FixedDimension : job.dimension;
   const double* knots = job.knots.data();
   const std::size_t last_span = job.knots.size() - static_cast<std::size_t>(n) - 2;
-  std::array<Block, max_degree + 1> N;
-  StraddlingSpans straddling{{}, {}, n};
-  const auto offset = [](int p) { return static_cast<std::size_t>(p * (p - 1) / 2); };
+  std::array<Block, max_degree + 1> N, M;  // the basis of span j and of span j + 1
   std::size_t done = 0;
   while (done + block_lanes <= count) {
     Block t;
     std::memcpy(&t, x + done, sizeof t);
+    __builtin_prefetch(x + done + stream_ahead);
     const double end = j + 1 <= last_span ? knots[j + 2] : knots[j + 1];
     if (!every_lane((t >= knots[j]) & (t < end))) break;  // NaN fails too
     const Mask next = t >= knots[j + 1];
@@ -137,31 +136,37 @@ BSPLINE_VECTOR_CLONES std::size_t evaluate_blocks(const Job& job, ReciprocalTabl
       continue;
     }
     const double* cj = job.coefficients + (j - static_cast<std::size_t>(n)) * d;
-    // The triangle and the sum over accessors of the block's knots, reciprocals and
-    // coefficients: lane by lane where it straddles two spans, broadcast where it does not.
+    // The triangle of one span for every lane, with that span's knots and reciprocals
+    // broadcast; order 0 is compiled apart, its triangle free of the derivative levels' branches.
     // Inlined: a lambda is not cloned with its function, so as a call it would run the baseline.
-    const auto block = [&](const auto& lambda, const auto& level_of, const auto& coefficient)
-        __attribute__((always_inline)) {
-      basis_triangle<FixedDegree>(n, lambda, level_of, t, job.order, N.data());
-      write_sums<FixedDimension>(N.data(), n, d, coefficient, block_lanes, value + done * d);
-    };
-    if (any_lane(next)) {
-      table.hold_pair(job.knots, n, j, last_span);
-      const auto here = table.held_levels(n, j);
-      const auto ahead = table.held_levels(n, j + 1);
-      for (int k = 1 - n; k <= n; ++k)
-        straddling.knots[static_cast<std::size_t>(k + n - 1)] = select(next, knots[j + 1 + k], knots[j + k]);
-      for (int p = 1; p <= n; ++p) {
-        for (int r = 0; r < p; ++r) straddling.levels[offset(p) + r] = select(next, ahead(p)[r], here(p)[r]);
+    const auto triangle = [&](const double* lambda, const auto& level_of, Block* out) __attribute__((always_inline)) {
+      if (job.order == 0) {
+        basis_triangle<FixedDegree>(n, lambda, level_of, t, 0, out);
+      } else {
+        basis_triangle<FixedDegree>(n, lambda, level_of, t, job.order, out);
       }
-      block(
-          straddling, [&](int p) { return straddling.levels.data() + offset(p); },
-          [&](std::size_t at) __attribute__((always_inline)) { return select(next, cj[at + d], cj[at]); });
+    };
+    const auto here = [&](std::size_t i) __attribute__((always_inline)) { return cj[i]; };
+    if (any_lane(next)) {
+      // A block that straddles two spans runs both spans' triangles and sums for every lane and
+      // keeps each lane's own: cheaper than gathering each lane's knots and reciprocals.
+      table.hold_pair(job.knots, n, j, last_span);
+      triangle(knots + j, table.held_levels(n, j), N.data());
+      triangle(knots + j + 1, table.held_levels(n, j + 1), M.data());
+      const auto ahead = [&](std::size_t i) __attribute__((always_inline)) { return cj[i + d]; };
+      store_block<FixedDimension>(
+          d,
+          [&](std::size_t k) __attribute__((always_inline)) {
+            const Block in_ahead = weighted_sum(M.data(), n, d, k, ahead);
+            const Block in_here = weighted_sum(N.data(), n, d, k, here);
+            return next ? in_ahead : in_here;
+          },
+          block_lanes, value + done * d);
     } else {
-      block(
-          knots + j, table.levels(job.knots, n, j, last_span), [&](std::size_t at) __attribute__((always_inline)) {
-            return cj[at];
-          });
+      triangle(knots + j, table.levels(job.knots, n, j, last_span), N.data());
+      store_block<FixedDimension>(
+          d, [&](std::size_t k) __attribute__((always_inline)) { return weighted_sum(N.data(), n, d, k, here); },
+          block_lanes, value + done * d);
     }
     done += block_lanes;
     if (n != 1) j += static_cast<std::size_t>(-next[block_lanes - 1]);  // the span of the block's last lane

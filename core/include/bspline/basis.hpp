@@ -75,10 +75,11 @@ template <int FixedDegree = 0>
 // The triangle of basis_functions_with (below) over accessors: lambda[k] is l_{j+k} and
 // level_of(p)[r] level p's reciprocal r, each a double or a Value of one per lane (lanes in
 // different spans, each given its own span's knots and reciprocals: the arithmetic per lane is
-// the same). Preconditions: those of basis_functions_with.
+// the same). Preconditions: those of basis_functions_with. Always inlined, so that it runs on
+// the vectors of the SIMD build that calls it.
 template <int FixedDegree = 0, typename Knots, typename Levels, typename Value>
-inline void basis_triangle(int runtime_degree, const Knots& lambda, const Levels& level_of, const Value& t, int order,
-                           Value* N) {
+[[gnu::always_inline]] inline void basis_triangle(int runtime_degree, const Knots& lambda, const Levels& level_of,
+                                                  const Value& t, int order, Value* N) {
   const int degree = FixedDegree > 0 ? FixedDegree : runtime_degree;
   const Value zero{};  // 0 in every lane
   if (order > degree) {
