@@ -201,8 +201,8 @@ REAL anchored_position(uint g) {
 // Sample g's position in span j's frame from the anchor: a few float operations, all a sample
 // costs. `unplaced` where that does not hold (the sample leaves the cached spans, is the grid's
 // last or explicit, or the anchor moved): the caller then places it with rebase() or
-// interior_position(), outside its loop over samples (lavapipe would run the exact placement for every sample otherwise, taken
-// or not).
+// interior_position(), outside its loop over samples (lavapipe would run the exact placement
+// for every sample otherwise, taken or not).
 REAL span_position(CurveRecord curve, uint g, uint j, uint last_span, out bool outside, out bool unplaced) {
   outside = false;
   const REAL u = anchored_position(g);

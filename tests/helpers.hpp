@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bspline/boundary.hpp"
+#include "bspline/grid.hpp"
 
 namespace helpers {
 
@@ -43,13 +44,11 @@ inline std::string degrees_left_out(int first, int last) {
   return text;
 }
 
-// The positions of the evaluators' uniform grid of `count` >= 2 samples over [a, b], as
-// Spline::evaluate_grid places them: i * ((b - a) / (count - 1)) + a, the last exactly b.
+// The positions of the evaluators' uniform grid of `count` samples over [a, b]
+// (bspline::grid_positions, the rule Spline::evaluate_grid and the device follow).
 inline std::vector<double> uniform_grid(std::size_t count, double a, double b) {
   std::vector<double> t(count);
-  const double step = (b - a) / static_cast<double>(count - 1);
-  for (std::size_t i = 0; i < count; ++i) t[i] = static_cast<double>(i) * step + a;
-  t.back() = b;
+  bspline::grid_positions(0, count, a, b, t);
   return t;
 }
 

@@ -34,13 +34,11 @@ struct Job {
 // Samples are evaluated side by side in Blocks (vector_clones.hpp). A run's blocks share one
 // knot span; evaluate_blocks' may straddle two.
 
-// Component k of a block's values: sum_r coefficient(r * d + k) N[r], lane by lane.
-// coefficient(i) is coefficient i of the span.
-template <typename Coefficient>
-[[gnu::always_inline]] inline Block weighted_sum(const Block* N, int n, std::size_t d, std::size_t k,
-                                                 const Coefficient& coefficient) {
+// Component k of a block's values: sum_r c[r * d + k] N[r], lane by lane, for c the span's
+// coefficients.
+[[gnu::always_inline]] inline Block weighted_sum(const Block* N, int n, std::size_t d, std::size_t k, const double* c) {
   Block sum{};
-  for (int r = 0; r <= n; ++r) sum += coefficient(static_cast<std::size_t>(r) * d + k) * N[static_cast<std::size_t>(r)];
+  for (int r = 0; r <= n; ++r) sum += c[static_cast<std::size_t>(r) * d + k] * N[static_cast<std::size_t>(r)];
   return sum;
 }
 
@@ -77,10 +75,9 @@ BSPLINE_VECTOR_CLONES void evaluate_run(const Job& job, std::size_t j, const Spa
     Block t;
     for (std::size_t l = 0; l < block_lanes; ++l) t[l] = x[first + (l < lanes ? l : 0)];  // spare lanes: a copy
     basis_functions_with<FixedDegree>(job.knots, n, j, level_of, t, job.order, std::span<Block>(N));
-    const auto coefficient = [&](std::size_t i) __attribute__((always_inline)) { return cj[i]; };
     store_block<0>(
-        d, [&](std::size_t k) __attribute__((always_inline)) { return weighted_sum(N.data(), n, d, k, coefficient); },
-        lanes, value + first * d);
+        d, [&](std::size_t k) __attribute__((always_inline)) { return weighted_sum(N.data(), n, d, k, cj); }, lanes,
+        value + first * d);
   }
 }
 
@@ -107,10 +104,10 @@ constexpr std::size_t stream_ahead = 256;
 // j, for as long as each block lies inside spans j and j + 1 (both inside the domain, so no
 // extrapolation rule applies): each lane gets the value of its own span's knots, reciprocals
 // and coefficients, the arithmetic of one double (so the bits of evaluate_run), while dense
-// samples keep every lane busy across span boundaries. Moves j along (the
-// table's reciprocals, divided a block of spans at a time, follow it); returns the samples
-// written, a multiple of block_lanes (0 where the first block does not qualify: the caller's
-// path takes that sample). Precondition: order <= degree.
+// samples keep every lane busy across span boundaries. Moves j along (the table's reciprocals,
+// divided a block of spans at a time, follow it); returns the samples written, a multiple of
+// block_lanes (0 where the first block does not qualify: the caller's path takes that sample).
+// Precondition: order <= degree.
 // FixedDimension 1: d = 1 known at compile time (0: any).
 template <int FixedDegree, std::size_t FixedDimension>
 BSPLINE_VECTOR_CLONES std::size_t evaluate_blocks(const Job& job, ReciprocalTable<FixedDegree>& table, std::size_t& j,
@@ -146,26 +143,24 @@ BSPLINE_VECTOR_CLONES std::size_t evaluate_blocks(const Job& job, ReciprocalTabl
         basis_triangle<FixedDegree>(n, lambda, level_of, t, job.order, out);
       }
     };
-    const auto here = [&](std::size_t i) __attribute__((always_inline)) { return cj[i]; };
     if (any_lane(next)) {
       // A block that straddles two spans runs both spans' triangles and sums for every lane and
       // keeps each lane's own: cheaper than gathering each lane's knots and reciprocals.
       table.hold_pair(job.knots, n, j, last_span);
       triangle(knots + j, table.held_levels(n, j), N.data());
       triangle(knots + j + 1, table.held_levels(n, j + 1), M.data());
-      const auto ahead = [&](std::size_t i) __attribute__((always_inline)) { return cj[i + d]; };
       store_block<FixedDimension>(
           d,
           [&](std::size_t k) __attribute__((always_inline)) {
-            const Block in_ahead = weighted_sum(M.data(), n, d, k, ahead);
-            const Block in_here = weighted_sum(N.data(), n, d, k, here);
+            const Block in_ahead = weighted_sum(M.data(), n, d, k, cj + d);  // span j + 1's coefficients
+            const Block in_here = weighted_sum(N.data(), n, d, k, cj);
             return next ? in_ahead : in_here;
           },
           block_lanes, value + done * d);
     } else {
       triangle(knots + j, table.levels(job.knots, n, j, last_span), N.data());
       store_block<FixedDimension>(
-          d, [&](std::size_t k) __attribute__((always_inline)) { return weighted_sum(N.data(), n, d, k, here); },
+          d, [&](std::size_t k) __attribute__((always_inline)) { return weighted_sum(N.data(), n, d, k, cj); },
           block_lanes, value + done * d);
     }
     done += block_lanes;
