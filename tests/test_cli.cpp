@@ -239,7 +239,8 @@ TEST_F(Cli, Float32FarFromZeroAndWhatItCannotCarry) {
   ASSERT_EQ(got.size(), 52u);
   ASSERT_EQ(want.size(), 52u);
   double scale = 0, worst = 0;
-  for (std::size_t i = 1; i < want.size(); ++i) scale = std::max(scale, std::abs(std::stod(want[i].substr(want[i].find(',') + 1))));
+  for (std::size_t i = 1; i < want.size(); ++i)
+    scale = std::max(scale, std::abs(std::stod(want[i].substr(want[i].find(',') + 1))));
   for (std::size_t i = 1; i < got.size(); ++i) {
     const double g = std::stod(got[i].substr(got[i].find(',') + 1));
     const double w = std::stod(want[i].substr(want[i].find(',') + 1));
@@ -280,9 +281,8 @@ TEST_F(Cli, AutoPrefersTheCpuPathToACpuDevice) {
     EXPECT_FALSE(bspline::vulkan::auto_prefers_cpu(info, false));
   }
   const std::vector<bspline::vulkan::DeviceInfo> devices = bspline::vulkan::Context::list_devices();
-  if (devices.empty() || std::any_of(devices.begin(), devices.end(), [](const auto& d) {
-        return d.type != VK_PHYSICAL_DEVICE_TYPE_CPU;
-      })) {
+  if (devices.empty() || std::any_of(devices.begin(), devices.end(),
+                                     [](const auto& d) { return d.type != VK_PHYSICAL_DEVICE_TYPE_CPU; })) {
     GTEST_SKIP() << "this machine has a Vulkan device that is not a CPU device";
   }
   const std::string job = "sample seed.csv --count 2001 --range -1:13 --derivative 1";
@@ -296,25 +296,46 @@ TEST_F(Cli, AutoPrefersTheCpuPathToACpuDevice) {
   EXPECT_NE(single.out, picked.out);  // float32 arithmetic, not the CPU's float64
 }
 
-// --threads N: any N gives the bits of one thread, for grids and --at positions; N must be a
-// whole number from 1.
+// --threads N: any N gives the bits of one thread, for grids and --at positions, in every
+// format (the binary ones are written chunk by chunk by the threads, at their places in the
+// file; one thread writes them in order); N must be a whole number from 1.
 TEST_F(Cli, ThreadsGiveTheSameBits) {
   std::string at;
   for (int i = 0; i < 100000; ++i) at += std::to_string(13.0 * ((i * 7919) % 100000) / 100000.0 - 0.5) + "\n";
   write("at.txt", at);
-  for (const std::string job : {"--count 300001 --range -1:13 --derivative 2", "--at at.txt"}) {
-    ASSERT_EQ(run("sample seed.csv " + job + " --device cpu --threads 1 -o one.f64").code, 0);
-    for (const std::string threads : {"", " --threads 2", " --threads 3", " --threads 1e1"}) {
-      const Result r = run("sample seed.csv " + job + " --device cpu" + threads + " -o many.f64");
-      ASSERT_EQ(r.code, 0) << r.err;
-      EXPECT_EQ(read("many.f64"), read("one.f64")) << job << threads;
+  // More samples than three of the CPU path's chunks, the last one partial.
+  for (const std::string job : {"--count 800001 --range -1:13 --derivative 2", "--at at.txt"}) {
+    for (const std::string format : {"f64", "f32", "npy"}) {
+      ASSERT_EQ(run("sample seed.csv " + job + " --device cpu --threads 1 -o one." + format).code, 0);
+      for (const std::string threads : {"", " --threads 2", " --threads 3", " --threads 1e1"}) {
+        const Result r = run("sample seed.csv " + job + " --device cpu" + threads + " -o many." + format);
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_EQ(read("many." + format), read("one." + format)) << job << threads;
+      }
     }
+  }
+  // The formats agree with each other: the same doubles, as floats, with their positions.
+  const std::string f64 = read("one.f64"), f32 = read("one.f32"), npy = read("one.npy");
+  ASSERT_EQ(f64.size(), 100000 * sizeof(double));
+  ASSERT_EQ(f32.size(), 100000 * sizeof(float));
+  ASSERT_GT(npy.size(), 2 * f64.size());
+  const std::size_t header = npy.size() - 2 * f64.size();
+  for (std::size_t i = 0; i < 100000; i += 997) {
+    double value = 0, from_npy = 0, t = 0;
+    float single = 0;
+    std::memcpy(&value, f64.data() + i * sizeof(double), sizeof(double));
+    std::memcpy(&single, f32.data() + i * sizeof(float), sizeof(float));
+    std::memcpy(&t, npy.data() + header + 2 * i * sizeof(double), sizeof(double));
+    std::memcpy(&from_npy, npy.data() + header + (2 * i + 1) * sizeof(double), sizeof(double));
+    EXPECT_EQ(single, static_cast<float>(value)) << i;
+    EXPECT_EQ(from_npy, value) << i;
+    EXPECT_EQ(t, std::stod(std::to_string(13.0 * ((static_cast<int>(i) * 7919) % 100000) / 100000.0 - 0.5))) << i;
   }
   for (const char* bad : {"0", "-2", "1.5", "two", "5000"}) {
     expect_failure(std::string("sample seed.csv --count 5 --device cpu --threads ") + bad + " -o bad.csv", 2,
                    std::string("--threads ") + bad + ": expected a whole number of threads from 1 to 4096");
   }
-  expect_no_files_but({"seed.csv", "at.txt", "one.f64", "many.f64"});
+  expect_no_files_but({"seed.csv", "at.txt", "one.f64", "many.f64", "one.f32", "many.f32", "one.npy", "many.npy"});
 }
 
 TEST_F(Cli, GpuWithoutADeviceIsAnError) {
@@ -336,13 +357,12 @@ TEST_F(Cli, DevicesListsWhatEachDeviceReports) {
     const std::size_t at = r.out.find(name);
     ASSERT_NE(at, std::string::npos) << r.out;
     const std::string block = r.out.substr(at, r.out.find("gpu:", at + 1) - at);
-    for (const std::string& line :
-         {"type " + std::string(bspline::vulkan::type_name(d.type)) + ",",
-          "float64 " + std::string(d.float64 ? "yes" : "no"),
-          "maxStorageBufferRange " + std::to_string(d.max_storage_buffer_range) + ",",
-          "maxComputeWorkGroupCount.x " + std::to_string(d.max_workgroup_count_x) + ",",
-          "maxComputeWorkGroupSize.x " + std::to_string(d.max_workgroup_size_x) + ",",
-          "subgroupSize " + std::to_string(d.subgroup_size) + "\n"}) {
+    for (const std::string& line : {"type " + std::string(bspline::vulkan::type_name(d.type)) + ",",
+                                    "float64 " + std::string(d.float64 ? "yes" : "no"),
+                                    "maxStorageBufferRange " + std::to_string(d.max_storage_buffer_range) + ",",
+                                    "maxComputeWorkGroupCount.x " + std::to_string(d.max_workgroup_count_x) + ",",
+                                    "maxComputeWorkGroupSize.x " + std::to_string(d.max_workgroup_size_x) + ",",
+                                    "subgroupSize " + std::to_string(d.subgroup_size) + "\n"}) {
       EXPECT_NE(block.find(line), std::string::npos) << line << " in\n" << block;
     }
   }

@@ -18,6 +18,7 @@
 #include "bspline/error.hpp"
 #include "bspline/grid.hpp"
 #include "bspline/interpolate.hpp"
+#include "bspline/parallel.hpp"
 #include "bspline/vulkan/context.hpp"
 #include "bspline/vulkan/evaluator.hpp"
 #include "io.hpp"
@@ -64,7 +65,6 @@ unsigned parse_threads(const std::string& text) {
   }
   return static_cast<unsigned>(value);
 }
-
 
 // Refuses a job whose output cannot fit on its file system, before anything is written.
 void check_space(const std::string& output, SampleFormat format, std::size_t count, std::size_t dimension) {
@@ -191,6 +191,87 @@ void check_device_job(const vulkan::Evaluator& evaluator, const SampleOptions& o
   }
 }
 
+// A sampling job: explicit positions (--at), or else the grid.
+struct SampleJob {
+  std::span<const double> positions;
+  GridRange grid;
+  int derivative;
+  Extrapolation how;
+  unsigned threads;
+};
+
+// Evaluates the job's samples [first, first + rows) on `threads` threads into values (resized),
+// with their positions in t where the writer needs them; returns those positions.
+std::span<const double> evaluate_chunk(const Spline& spline, const SampleJob& job, const SampleWriter& writer,
+                                       std::size_t first, std::size_t rows, unsigned threads, std::vector<double>& t,
+                                       std::vector<double>& values) {
+  values.resize(rows * spline.dimension());
+  if (!job.positions.empty()) {
+    const std::span<const double> at = job.positions.subspan(first, rows);
+    spline.evaluate(at, values, job.derivative, job.how, threads);
+    return at;
+  }
+  t.resize(writer.writes_positions() ? rows : 0);  // evaluate_grid works out its own
+  if (!t.empty()) grid_positions(first, job.grid.count, job.grid.a, job.grid.b, t);
+  spline.evaluate_grid(job.grid.count, job.grid.a, job.grid.b, first, values, job.derivative, job.how, threads);
+  return t;
+}
+
+// The job on the CPU, chunk by chunk. Where the writer can place each chunk in the file by
+// itself (a binary format into a file), whole chunks go to the threads, each evaluated,
+// encoded and written by one: the conversion and the copies into the file run side by side
+// too, and the threads start once. Otherwise each chunk is evaluated on every thread, then
+// written in order. Either way every sample has the bits of one thread.
+void sample_on_cpu(const Spline& spline, const SampleJob& job, SampleWriter& writer) {
+  const std::size_t total = job.positions.empty() ? job.grid.count : job.positions.size();
+  const std::size_t chunks = (total + chunk_samples - 1) / chunk_samples;
+  auto rows_of = [&](std::size_t k) { return std::min(chunk_samples, total - k * chunk_samples); };
+  if (writer.writes_at_positions() && resolve_threads(job.threads) > 1) {
+    parallel_for(chunks, 1, job.threads, [&](std::size_t begin, std::size_t end) {
+      std::vector<double> t, values;
+      detail::Vector<char> bytes;
+      for (std::size_t k = begin; k < end; ++k) {
+        const auto at = evaluate_chunk(spline, job, writer, k * chunk_samples, rows_of(k), 1, t, values);
+        writer.write_at(k * chunk_samples, at, values, bytes);
+      }
+    });
+    return;
+  }
+  std::vector<double> t, values;
+  for (std::size_t k = 0; k < chunks; ++k) {
+    const auto at = evaluate_chunk(spline, job, writer, k * chunk_samples, rows_of(k), job.threads, t, values);
+    writer.write(at, values);
+  }
+}
+
+// The job on the device, written as its chunks come back.
+void sample_on_device(vulkan::Evaluator& evaluator, std::size_t dimension, const SampleJob& job, SampleWriter& writer) {
+  const bool at = !job.positions.empty();
+  const std::size_t total = at ? job.positions.size() : job.grid.count;
+  // The device computes its own positions: the host works them out only for formats that hold them.
+  std::vector<double> t(writer.writes_positions() ? std::min(total, evaluator.chunk_samples()) : 0);
+  auto evaluate = [&](const auto& sink) {
+    if (at) {
+      evaluator.evaluate_at(job.positions, job.derivative, job.how, sink);
+    } else {
+      evaluator.evaluate_uniform(total, job.grid.a, job.grid.b, job.derivative, job.how, sink);
+    }
+  };
+  if (writer.format() == SampleFormat::f32) {  // floats: from float32 work, written without a conversion
+    evaluate(vulkan::FloatSampleSink([&](std::size_t, std::span<const float> values) { writer.write(values); }));
+    return;
+  }
+  evaluate(vulkan::SampleSink([&](std::size_t first, std::span<const double> values) {
+    const std::span<double> chunk_t(t.data(), t.empty() ? 0 : values.size() / dimension);
+    if (at) {
+      std::copy_n(job.positions.begin() + static_cast<std::ptrdiff_t>(first), chunk_t.size(), chunk_t.begin());
+    } else {
+      grid_positions(first, total, job.grid.a, job.grid.b, chunk_t);
+    }
+    writer.write(chunk_t, values);
+  }));
+}
+
 }  // namespace
 
 void run_sample(const SampleOptions& options) {
@@ -274,51 +355,11 @@ void run_sample(const SampleOptions& options) {
 
   OutputFile file(options.output);
   SampleWriter writer(file, format, spline.dimension(), total, csv_header(spline.dimension()));
-  // The sample positions of samples [first, first + t.size()).
-  auto positions_of = [&](std::size_t first, std::span<double> t) {
-    if (options.at) {
-      std::copy_n(positions.begin() + static_cast<std::ptrdiff_t>(first), t.size(), t.begin());
-    } else {
-      grid_positions(first, total, a, b, t);
-    }
-  };
-  const std::size_t chunk = std::min(total, evaluator ? evaluator->chunk_samples() : chunk_samples);
-  // The device and evaluate_grid compute their own positions: the host works them out only for
-  // formats that hold them.
-  std::vector<double> t(writer.writes_positions() ? chunk : 0);
+  const SampleJob job{positions, {total, a, b}, options.derivative, how, threads};
   if (evaluator) {
-    auto evaluate = [&](const auto& sink) {
-      if (options.at) {
-        evaluator->evaluate_at(positions, options.derivative, how, sink);
-      } else {
-        evaluator->evaluate_uniform(total, a, b, options.derivative, how, sink);
-      }
-    };
-    if (format == SampleFormat::f32) {  // floats: from float32 work, written without a conversion
-      evaluate(vulkan::FloatSampleSink([&](std::size_t, std::span<const float> values) { writer.write(values); }));
-    } else {
-      evaluate(vulkan::SampleSink([&](std::size_t first, std::span<const double> values) {
-        const std::span<double> chunk_t(t.data(), t.empty() ? 0 : values.size() / spline.dimension());
-        positions_of(first, chunk_t);
-        writer.write(chunk_t, values);
-      }));
-    }
+    sample_on_device(*evaluator, spline.dimension(), job, writer);
   } else {
-    std::vector<double> values(chunk * spline.dimension());
-    for (std::size_t first = 0; first < total; first += chunk) {
-      const std::size_t rows = std::min(chunk, total - first);
-      const std::span<double> chunk_values(values.data(), rows * spline.dimension());
-      if (options.at) {
-        const auto at = std::span<const double>(positions).subspan(first, rows);
-        spline.evaluate(at, chunk_values, options.derivative, how, threads);
-        writer.write(at, chunk_values);
-      } else {
-        const std::span<double> chunk_t(t.data(), t.empty() ? 0 : rows);
-        positions_of(first, chunk_t);  // for the formats that hold them
-        spline.evaluate_grid(total, a, b, first, chunk_values, options.derivative, how, threads);
-        writer.write(chunk_t, chunk_values);
-      }
-    }
+    sample_on_cpu(spline, job, writer);
   }
   file.commit();
 }

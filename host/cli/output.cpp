@@ -107,8 +107,24 @@ void OutputFile::write(std::string_view bytes) {
   if (std::fwrite(bytes.data(), 1, bytes.size(), stream_) != bytes.size()) throw write_error(path_, errno);
 }
 
-void OutputFile::commit() {
+void OutputFile::flush() {
   if (std::fflush(stream_) != 0) throw write_error(path_, errno);
+}
+
+void OutputFile::write_at(std::uint64_t offset, std::string_view bytes) const {
+  assert(seekable());
+  const int fd = ::fileno(stream_);
+  while (!bytes.empty()) {
+    const ssize_t written = ::pwrite(fd, bytes.data(), bytes.size(), static_cast<off_t>(offset));
+    if (written < 0 && errno == EINTR) continue;
+    if (written <= 0) throw write_error(path_, written < 0 ? errno : EIO);
+    bytes.remove_prefix(static_cast<std::size_t>(written));
+    offset += static_cast<std::uint64_t>(written);
+  }
+}
+
+void OutputFile::commit() {
+  flush();
   if (temporary_.empty()) {  // stdout
     committed_ = true;
     return;
@@ -167,8 +183,11 @@ SampleWriter::SampleWriter(OutputFile& file, SampleFormat format, std::size_t di
   if (format_ == SampleFormat::csv) {
     file_.write("# " + std::string(header) + "\n");
   } else if (format_ == SampleFormat::npy) {
-    file_.write(npy_header({total, dimension_ + 1}));
+    const std::string npy = npy_header({total, dimension_ + 1});
+    header_bytes_ = npy.size();
+    file_.write(npy);
   }
+  if (writes_at_positions()) file_.flush();  // the samples may then go straight to their places
 }
 
 void SampleWriter::write(std::span<const float> values) {
@@ -177,43 +196,60 @@ void SampleWriter::write(std::span<const float> values) {
 }
 
 void SampleWriter::write(std::span<const double> t, std::span<const double> values) {
+  if (format_ != SampleFormat::csv) {
+    file_.write(encode(t, values, binary_));
+    return;
+  }
+  const std::size_t d = dimension_;
+  assert(t.size() * d == values.size());
+  text_.clear();
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    append_number(text_, t[i]);
+    for (std::size_t k = 0; k < d; ++k) {
+      text_ += ',';
+      append_number(text_, values[i * d + k]);
+    }
+    text_ += '\n';
+  }
+  file_.write(text_);
+}
+
+void SampleWriter::write_at(std::size_t first, std::span<const double> t, std::span<const double> values,
+                            detail::Vector<char>& scratch) const {
+  assert(writes_at_positions());
+  const std::size_t sample_bytes = format_ == SampleFormat::f32
+                                       ? dimension_ * sizeof(float)
+                                       : (dimension_ + (writes_positions() ? 1 : 0)) * sizeof(double);
+  file_.write_at(header_bytes_ + static_cast<std::uint64_t>(first) * sample_bytes, encode(t, values, scratch));
+}
+
+std::string_view SampleWriter::encode(std::span<const double> t, std::span<const double> values,
+                                      detail::Vector<char>& bytes) const {
   const std::size_t d = dimension_;
   assert(!writes_positions() || t.size() * d == values.size());
-  text_.clear();
   switch (format_) {
-    case SampleFormat::csv:
-      for (std::size_t i = 0; i < t.size(); ++i) {
-        append_number(text_, t[i]);
-        for (std::size_t k = 0; k < d; ++k) {
-          text_ += ',';
-          append_number(text_, values[i * d + k]);
-        }
-        text_ += '\n';
-      }
-      break;
-    case SampleFormat::f32: {
-      binary_.resize(values.size() * sizeof(float));
-      char* out = binary_.data();
+    case SampleFormat::f32:
+      bytes.resize(values.size() * sizeof(float));
       for (std::size_t i = 0; i < values.size(); ++i) {
         const auto v = static_cast<float>(values[i]);
-        std::memcpy(out + i * sizeof(float), &v, sizeof(float));
+        std::memcpy(bytes.data() + i * sizeof(float), &v, sizeof(float));
       }
       break;
-    }
     case SampleFormat::f64:  // the doubles as they are
-      file_.write(std::string_view(reinterpret_cast<const char*>(values.data()), values.size_bytes()));
-      return;
+      return {reinterpret_cast<const char*>(values.data()), values.size_bytes()};
     case SampleFormat::npy:
-      binary_.resize(t.size() * (d + 1) * sizeof(double));
+      bytes.resize(t.size() * (d + 1) * sizeof(double));
       for (std::size_t i = 0; i < t.size(); ++i) {
-        char* row = binary_.data() + i * (d + 1) * sizeof(double);
+        char* row = bytes.data() + i * (d + 1) * sizeof(double);
         std::memcpy(row, &t[i], sizeof(double));
         std::memcpy(row + sizeof(double), values.data() + i * d, d * sizeof(double));
       }
       break;
+    case SampleFormat::csv:
+      assert(false);  // text: write() formats it
+      break;
   }
-  file_.write(format_ == SampleFormat::csv ? std::string_view(text_)
-                                           : std::string_view(binary_.data(), binary_.size()));
+  return {bytes.data(), bytes.size()};
 }
 
 }  // namespace bspline::cli

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <span>
 #include <string>
@@ -26,6 +27,14 @@ class OutputFile {
 
   // Throws Error(data) "PATH: write failed: ..." on any error.
   void write(std::string_view bytes);
+  // Whether write_at() may be used: a file rather than stdout.
+  bool seekable() const noexcept { return !temporary_.empty(); }
+  // Hands what write() buffered to the file, so that write_at() can place bytes after it.
+  void flush();
+  // Writes bytes at a byte offset from the file's start, past everything write() wrote and
+  // flushed; several threads may call it at once for disjoint ranges. Preconditions: seekable().
+  // Throws like write().
+  void write_at(std::uint64_t offset, std::string_view bytes) const;
   void commit();
   const std::string& path() const noexcept { return path_; }
 
@@ -58,13 +67,27 @@ class SampleWriter {
   // The same for SampleFormat::f32, from floats: written as they are.
   void write(std::span<const float> values);
   bool writes_positions() const { return format_ == SampleFormat::csv || format_ == SampleFormat::npy; }
+  SampleFormat format() const { return format_; }
+
+  // Whether write_at() may be used: a binary format (a fixed number of bytes a sample) into a
+  // file, so that every sample's place in it is known before the ones before it are written.
+  bool writes_at_positions() const { return format_ != SampleFormat::csv && file_.seekable(); }
+  // Writes samples first, first + 1, ... (t and values as for write()) at their place in the
+  // file, through `scratch` (the caller's, one per thread): chunks may come in any order and from
+  // several threads at once. Preconditions: writes_at_positions(); each sample written once.
+  void write_at(std::size_t first, std::span<const double> t, std::span<const double> values,
+                detail::Vector<char>& scratch) const;
 
  private:
+  // A binary format's bytes of the samples, in `bytes` or (.f64) values' own.
+  std::string_view encode(std::span<const double> t, std::span<const double> values, detail::Vector<char>& bytes) const;
+
   OutputFile& file_;
   SampleFormat format_;
   std::size_t dimension_;
-  std::string text_;             // CSV
-  detail::Vector<char> binary_;  // .f32, .f64, .npy (a chunk is megabytes: huge pages)
+  std::size_t header_bytes_ = 0;  // .npy's header, before the first sample
+  std::string text_;              // CSV
+  detail::Vector<char> binary_;   // .f32, .f64, .npy (a chunk is megabytes: huge pages)
 };
 
 }  // namespace bspline::cli
