@@ -31,6 +31,9 @@ namespace {
 // Samples the CPU path evaluates (on all its threads) before writing them: large enough that
 // starting the threads is negligible, small enough to stay in the last-level cache's reach.
 constexpr std::size_t chunk_samples = 1 << 18;
+// Samples one thread evaluates, encodes and writes at a time where chunks go to the threads
+// whole: its buffers stay in its own cache from the evaluation to the copy into the file.
+constexpr std::size_t thread_chunk_samples = 1 << 16;
 
 Error usage(const std::string& message) { return Error(ErrorKind::parameter, message); }
 
@@ -224,22 +227,24 @@ std::span<const double> evaluate_chunk(const Spline& spline, const SampleJob& jo
 // written in order. Either way every sample has the bits of one thread.
 void sample_on_cpu(const Spline& spline, const SampleJob& job, SampleWriter& writer) {
   const std::size_t total = job.positions.empty() ? job.grid.count : job.positions.size();
-  const std::size_t chunks = (total + chunk_samples - 1) / chunk_samples;
-  auto rows_of = [&](std::size_t k) { return std::min(chunk_samples, total - k * chunk_samples); };
-  if (writer.writes_at_positions() && resolve_threads(job.threads) > 1) {
+  const bool by_threads = writer.writes_at_positions() && resolve_threads(job.threads) > 1;
+  const std::size_t chunk = by_threads ? thread_chunk_samples : chunk_samples;
+  const std::size_t chunks = (total + chunk - 1) / chunk;
+  auto rows_of = [&](std::size_t k) { return std::min(chunk, total - k * chunk); };
+  if (by_threads) {
     parallel_for(chunks, 1, job.threads, [&](std::size_t begin, std::size_t end) {
       std::vector<double> t, values;
       detail::Vector<char> bytes;
       for (std::size_t k = begin; k < end; ++k) {
-        const auto at = evaluate_chunk(spline, job, writer, k * chunk_samples, rows_of(k), 1, t, values);
-        writer.write_at(k * chunk_samples, at, values, bytes);
+        const auto at = evaluate_chunk(spline, job, writer, k * chunk, rows_of(k), 1, t, values);
+        writer.write_at(k * chunk, at, values, bytes);
       }
     });
     return;
   }
   std::vector<double> t, values;
   for (std::size_t k = 0; k < chunks; ++k) {
-    const auto at = evaluate_chunk(spline, job, writer, k * chunk_samples, rows_of(k), job.threads, t, values);
+    const auto at = evaluate_chunk(spline, job, writer, k * chunk, rows_of(k), job.threads, t, values);
     writer.write(at, values);
   }
 }
