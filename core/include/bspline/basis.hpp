@@ -77,7 +77,10 @@ template <int FixedDegree = 0>
 // different spans, each given its own span's knots and reciprocals: the arithmetic per lane is
 // the same). Preconditions: those of basis_functions_with. Always inlined, so that it runs on
 // the vectors of the SIMD build that calls it.
-template <int FixedDegree = 0, typename Knots, typename Levels, typename Value>
+// InSpan: the caller keeps only lanes whose t lies in [lambda[0], lambda[1]) (and is not NaN).
+// There every value level's first term (lambda[1] - t) N[0] / (...) is >= +0, so adding it to
+// the zero before it gives itself, and the addition is left out: the same bits, a few adds fewer.
+template <int FixedDegree = 0, bool InSpan = false, typename Knots, typename Levels, typename Value>
 [[gnu::always_inline]] inline void basis_triangle(int runtime_degree, const Knots& lambda, const Levels& level_of,
                                                   const Value& t, int order, Value* N) {
   const int degree = FixedDegree > 0 ? FixedDegree : runtime_degree;
@@ -95,7 +98,7 @@ template <int FixedDegree = 0, typename Knots, typename Levels, typename Value>
     if (p <= value_levels) {
       for (int r = 0; r < p; ++r) {
         const Value temp = N[r] * level[r];
-        N[r] = saved + (lambda[r + 1] - t) * temp;
+        N[r] = InSpan && r == 0 ? (lambda[1] - t) * temp : saved + (lambda[r + 1] - t) * temp;
         saved = (t - lambda[r + 1 - p]) * temp;
       }
     } else {
