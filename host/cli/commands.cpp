@@ -194,7 +194,7 @@ void check_device_job(const vulkan::Evaluator& evaluator, const SampleOptions& o
   }
 }
 
-// A sampling job: explicit positions (--at), or else the grid.
+// A sampling job: its explicit positions (--at), or where there are none, the grid.
 struct SampleJob {
   std::span<const double> positions;
   GridRange grid;
