@@ -277,9 +277,8 @@ void sample_on_device(vulkan::Evaluator& evaluator, std::size_t dimension, const
   }));
 }
 
-}  // namespace
-
-void run_sample(const SampleOptions& options) {
+// The option combinations `sample` refuses, before any file is read.
+void check_sample_options(const SampleOptions& options) {
   const bool device_named = options.device == "cpu" || options.device == "auto" || options.device == "gpu" ||
                             (options.device.starts_with("gpu:") && options.device.size() > 4);
   if (!device_named) throw usage("--device " + options.device + ": expected auto, cpu, gpu or gpu:N");
@@ -300,6 +299,12 @@ void run_sample(const SampleOptions& options) {
   if (options.antiderivative && options.derivative != 0) {
     throw usage("--antiderivative and --derivative exclude each other");
   }
+}
+
+}  // namespace
+
+void run_sample(const SampleOptions& options) {
+  check_sample_options(options);
   const SampleFormat format = sample_format_for(options.output);
   std::optional<Extrapolation> mode;
   if (options.extrapolate) mode = parse_extrapolation(*options.extrapolate);
