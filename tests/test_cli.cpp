@@ -372,14 +372,41 @@ TEST_F(Cli, DevicesListsWhatEachDeviceReports) {
 }
 
 TEST_F(Cli, InterruptedRunLeavesNoFile) {
-  for (const char* signal : {"INT", "TERM"}) {
-    // A job of minutes, stopped half a second in: mid-write.
-    const std::string command = "cd '" + dir_.string() + "' && timeout --preserve-status -s " + signal + " 0.5 '" +
-                                BSPLINE_EXE "' sample seed.csv --count 1e9 --device cpu -o big.csv; echo $? > rc.txt";
-    ASSERT_EQ(std::system(command.c_str()), 0);
-    EXPECT_EQ(read("rc.txt"), std::string(signal) == "INT" ? "130\n" : "143\n") << signal;
-    expect_no_files_but({"seed.csv", "rc.txt"});
+  // CSV is written in order; .f32 by the threads, each at its place in the file.
+  for (const std::string output : {"big.csv", "big.f32"}) {
+    for (const char* signal : {"INT", "TERM"}) {
+      // A job of minutes, stopped half a second in: mid-write.
+      const std::string command = "cd '" + dir_.string() + "' && timeout --preserve-status -s " + signal +
+                                  " 0.5 '" BSPLINE_EXE "' sample seed.csv --count 1e9 --device cpu -o " + output +
+                                  "; echo $? > rc.txt";
+      ASSERT_EQ(std::system(command.c_str()), 0);
+      EXPECT_EQ(read("rc.txt"), std::string(signal) == "INT" ? "130\n" : "143\n") << signal << " " << output;
+      expect_no_files_but({"seed.csv", "rc.txt"});
+    }
   }
+}
+
+// A write that fails (here past a file size limit, ulimit -f, with SIGXFSZ ignored) is an
+// error naming the output, from either writer (in order, and the threads' writes at their
+// places), and leaves no file; a limit whose signal stops the run removes the temporary file
+// too. The same job without the limit is written whole.
+TEST_F(Cli, FailedWritesLeaveNoFile) {
+  const std::string limited = "trap '' XFSZ; ulimit -f 64;";  // 32 or 64 KiB, by the shell's unit
+  for (const std::string output : {"big.f32", "big.npy", "big.csv"}) {
+    for (const std::string threads : {"", " --threads 1", " --threads 3"}) {
+      const Result r = run("sample seed.csv --count 100000 --device cpu" + threads + " -o " + output, limited);
+      EXPECT_EQ(r.code, 1) << output << threads << "\n" << r.err;
+      EXPECT_NE(r.err.find("bspline: error: " + output + ": write failed: File too large"), std::string::npos) << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+      expect_no_files_but({"seed.csv"});
+    }
+  }
+  const Result stopped = run("sample seed.csv --count 100000 --device cpu -o big.f32", "ulimit -f 64;");
+  EXPECT_NE(stopped.code, 0);
+  EXPECT_NE(stopped.code, 1);  // the signal, not an error message
+  expect_no_files_but({"seed.csv"});
+  ASSERT_EQ(run("sample seed.csv --count 100000 --device cpu -o big.f32").code, 0);
+  EXPECT_EQ(read("big.f32").size(), 100000 * sizeof(float));
 }
 
 TEST_F(Cli, PlotWritesPngAndSvg) {

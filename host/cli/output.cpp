@@ -27,8 +27,9 @@ Error write_error(const std::string& path, int error_number) {
                (is_stdout(path) ? std::string("stdout") : path) + ": write failed: " + std::strerror(error_number));
 }
 
-// A run stopped by SIGINT, SIGTERM or SIGHUP removes the temporary file it was writing, then
-// dies of the signal as it would have. The handler can only reach a static buffer (one output
+// A run stopped by SIGINT, SIGTERM or SIGHUP, or by SIGXFSZ (a write past the file size
+// limit, ulimit -f), removes the temporary file it was writing, then dies of the signal as it
+// would have. The handler can only reach a static buffer (one output
 // is written at a time); unlink is async-signal-safe.
 char pending_temporary[4096];
 volatile std::sig_atomic_t pending_armed = 0;
@@ -44,7 +45,7 @@ void arm_interrupt_cleanup(const std::string& temporary) {
   if (temporary.size() >= sizeof pending_temporary) return;  // such a path keeps the default
   std::memcpy(pending_temporary, temporary.c_str(), temporary.size() + 1);
   static const bool installed = [] {
-    for (int signal_number : {SIGINT, SIGTERM, SIGHUP}) {
+    for (int signal_number : {SIGINT, SIGTERM, SIGHUP, SIGXFSZ}) {
       struct sigaction previous {};
       sigaction(signal_number, nullptr, &previous);
       if (previous.sa_handler == SIG_IGN) continue;  // ignored by whoever started us: stays so
