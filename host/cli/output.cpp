@@ -29,8 +29,8 @@ Error write_error(const std::string& path, int error_number) {
 
 // A run stopped by SIGINT, SIGTERM or SIGHUP, or by SIGXFSZ (a write past the file size
 // limit, ulimit -f), removes the temporary file it was writing, then dies of the signal as it
-// would have. The handler can only reach a static buffer (one output
-// is written at a time); unlink is async-signal-safe.
+// would have. The handler can only reach a static buffer (one output is written at a time);
+// unlink is async-signal-safe.
 char pending_temporary[4096];
 volatile std::sig_atomic_t pending_armed = 0;
 
