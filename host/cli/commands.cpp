@@ -201,23 +201,30 @@ struct SampleJob {
   int derivative;
   Extrapolation how;
   unsigned threads;
+
+  std::size_t count() const { return positions.empty() ? grid.count : positions.size(); }
+  // The positions of samples [first, first + rows): the explicit ones, or the grid's worked out
+  // into t.
+  std::span<const double> positions_of(std::size_t first, std::size_t rows, std::vector<double>& t) const {
+    if (!positions.empty()) return positions.subspan(first, rows);
+    t.resize(rows);
+    grid_positions(first, grid.count, grid.a, grid.b, t);
+    return t;
+  }
 };
 
-// Evaluates the job's samples [first, first + rows) on `threads` threads into values (resized),
-// with their positions in t where the writer needs them; returns those positions.
+// Evaluates the job's samples [first, first + rows) on `threads` threads into values (resized);
+// returns their positions where the writer needs them (empty otherwise).
 std::span<const double> evaluate_chunk(const Spline& spline, const SampleJob& job, const SampleWriter& writer,
                                        std::size_t first, std::size_t rows, unsigned threads, std::vector<double>& t,
                                        std::vector<double>& values) {
   values.resize(rows * spline.dimension());
   if (!job.positions.empty()) {
-    const std::span<const double> at = job.positions.subspan(first, rows);
-    spline.evaluate(at, values, job.derivative, job.how, threads);
-    return at;
+    spline.evaluate(job.positions_of(first, rows, t), values, job.derivative, job.how, threads);
+  } else {  // evaluate_grid works out its own positions
+    spline.evaluate_grid(job.grid.count, job.grid.a, job.grid.b, first, values, job.derivative, job.how, threads);
   }
-  t.resize(writer.writes_positions() ? rows : 0);  // evaluate_grid works out its own
-  if (!t.empty()) grid_positions(first, job.grid.count, job.grid.a, job.grid.b, t);
-  spline.evaluate_grid(job.grid.count, job.grid.a, job.grid.b, first, values, job.derivative, job.how, threads);
-  return t;
+  return writer.writes_positions() ? job.positions_of(first, rows, t) : std::span<const double>();
 }
 
 // The job on the CPU, chunk by chunk. Where the writer can place each chunk in the file by
@@ -226,7 +233,7 @@ std::span<const double> evaluate_chunk(const Spline& spline, const SampleJob& jo
 // too, and the threads start once. Otherwise each chunk is evaluated on every thread, then
 // written in order. Either way every sample has the bits of one thread.
 void sample_on_cpu(const Spline& spline, const SampleJob& job, SampleWriter& writer) {
-  const std::size_t total = job.positions.empty() ? job.grid.count : job.positions.size();
+  const std::size_t total = job.count();
   const bool by_threads = writer.writes_at_positions() && resolve_threads(job.threads) > 1;
   const std::size_t chunk = by_threads ? thread_chunk_samples : chunk_samples;
   const std::size_t chunks = (total + chunk - 1) / chunk;
@@ -251,29 +258,22 @@ void sample_on_cpu(const Spline& spline, const SampleJob& job, SampleWriter& wri
 
 // The job on the device, written as its chunks come back.
 void sample_on_device(vulkan::Evaluator& evaluator, std::size_t dimension, const SampleJob& job, SampleWriter& writer) {
-  const bool at = !job.positions.empty();
-  const std::size_t total = at ? job.positions.size() : job.grid.count;
-  // The device computes its own positions: the host works them out only for formats that hold them.
-  std::vector<double> t(writer.writes_positions() ? std::min(total, evaluator.chunk_samples()) : 0);
   auto evaluate = [&](const auto& sink) {
-    if (at) {
+    if (!job.positions.empty()) {
       evaluator.evaluate_at(job.positions, job.derivative, job.how, sink);
     } else {
-      evaluator.evaluate_uniform(total, job.grid.a, job.grid.b, job.derivative, job.how, sink);
+      evaluator.evaluate_uniform(job.grid.count, job.grid.a, job.grid.b, job.derivative, job.how, sink);
     }
   };
   if (writer.format() == SampleFormat::f32) {  // floats: from float32 work, written without a conversion
     evaluate(vulkan::FloatSampleSink([&](std::size_t, std::span<const float> values) { writer.write(values); }));
     return;
   }
+  // The device computes its own positions: the host works them out only for formats that hold them.
+  std::vector<double> t;
   evaluate(vulkan::SampleSink([&](std::size_t first, std::span<const double> values) {
-    const std::span<double> chunk_t(t.data(), t.empty() ? 0 : values.size() / dimension);
-    if (at) {
-      std::copy_n(job.positions.begin() + static_cast<std::ptrdiff_t>(first), chunk_t.size(), chunk_t.begin());
-    } else {
-      grid_positions(first, total, job.grid.a, job.grid.b, chunk_t);
-    }
-    writer.write(chunk_t, values);
+    const std::size_t rows = values.size() / dimension;
+    writer.write(writer.writes_positions() ? job.positions_of(first, rows, t) : std::span<const double>(), values);
   }));
 }
 
