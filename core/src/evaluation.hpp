@@ -101,17 +101,22 @@ inline bool every_lane(const Mask& m) {
 constexpr std::size_t stream_ahead = 256;
 
 // Sorted samples in whole blocks of block_lanes consecutive samples, starting at x[0] in span
-// j, for as long as each block lies inside spans j and j + 1 (both inside the domain, so no
-// extrapolation rule applies): each lane gets the value of its own span's knots, reciprocals
-// and coefficients, the arithmetic of one double (so the bits of evaluate_run), while dense
-// samples keep every lane busy across span boundaries. Moves j along (the table's reciprocals,
-// divided a block of spans at a time, follow it); returns the samples written, a multiple of
-// block_lanes (0 where the first block does not qualify: the caller's path takes that sample).
+// j = `span`, for as long as each block lies inside spans j and j + 1 (both inside the domain,
+// so no extrapolation rule applies): each lane gets the value of its own span's knots,
+// reciprocals and coefficients, the arithmetic of one double (so the bits of evaluate_run),
+// while dense samples keep every lane busy across span boundaries. Moves `span` along (the
+// table's reciprocals, divided a block of spans at a time, follow it); returns the samples
+// written, a multiple of block_lanes (0 where the first block does not qualify: the caller's
+// path takes that sample).
 // Precondition: order <= degree.
 // FixedDimension 1: d = 1 known at compile time (0: any).
 template <int FixedDegree, std::size_t FixedDimension>
-BSPLINE_VECTOR_CLONES std::size_t evaluate_blocks(const Job& job, ReciprocalTable<FixedDegree>& table, std::size_t& j,
-                                                  const double* x, std::size_t count, double* value) {
+BSPLINE_VECTOR_CLONES std::size_t evaluate_blocks(const Job& job, ReciprocalTable<FixedDegree>& table,
+                                                  std::size_t& span, const double* x, std::size_t count,
+                                                  double* value) {
+  // A local copy: j is on the blocks' dependency chain, and through the reference (which the
+  // table's calls might reach) it would be stored and loaded again for every block.
+  std::size_t j = span;
   const int n = FixedDegree > 0 ? FixedDegree : job.degree;
   const std::size_t d = FixedDimension > 0 ? FixedDimension : job.dimension;
   const double* knots = job.knots.data();
@@ -164,8 +169,11 @@ BSPLINE_VECTOR_CLONES std::size_t evaluate_blocks(const Job& job, ReciprocalTabl
           block_lanes, value + done * d);
     }
     done += block_lanes;
-    if (n != 1) j += static_cast<std::size_t>(-next[block_lanes - 1]);  // the span of the block's last lane
+    // The span of the block's last lane (next's last lane, compared again as a scalar: the
+    // vector lane's way out to j is longer, and j is on the blocks' dependency chain).
+    if (n != 1) j += x[done - 1] >= knots[j + 1] ? 1 : 0;
   }
+  span = j;
   return done;
 }
 
