@@ -81,6 +81,10 @@ REAL block_position(CurveRecord curve, uint g) {
   bool outside;
   return sample_position(curve, g, outside);
 }
+// The BLOCK consecutive samples from `first` the same way, one by one.
+void block_positions(CurveRecord curve, uint first, out REAL x[BLOCK]) {
+  for (int i = 0; i < BLOCK; ++i) x[i] = block_position(curve, first + uint(i));
+}
 // The cache moves on from span j, and sample g in its new span: t does not move (float32's
 // frame does).
 void split_step(CurveRecord curve) {}
@@ -215,6 +219,18 @@ REAL span_position(CurveRecord curve, uint g, uint j, uint last_span, out bool o
 // The same where the caller knows it lies in the cached spans (vec4 blocks: a uniform grid
 // inside the domain, its windows' ends checked).
 REAL block_position(CurveRecord curve, uint g) { return anchored_position(g); }
+// The BLOCK consecutive samples from `first` the same way: the first one's hi and lo parts, and
+// each next one i steps on (i * step_high is exact), so a sample costs three additions; about
+// an ulp of the span's width further from exact than anchored_position.
+void block_positions(CurveRecord curve, uint first, out REAL x[BLOCK]) {
+  const REAL k = REAL(int(first - anchor_sample));
+  precise REAL near = k * step_high + anchor_position;
+  precise REAL rest = k * step_low + anchor_low;
+  for (int i = 0; i < BLOCK; ++i) {
+    precise REAL u = (near + REAL(i) * step_high) + (rest + REAL(i) * step_low);
+    x[i] = u;
+  }
+}
 
 // Sample g placed in span j's frame where span_position left it unplaced (in an end span, or
 // an explicit t): from the anchor where a grid extends (a specialization: no rule moves its

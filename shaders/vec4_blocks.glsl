@@ -81,8 +81,10 @@ void step_next_cache(CurveRecord curve, uint j_next, int n) {
 // (the _next cache) as it lies, stored as one vector.
 void evaluate_block(CurveRecord curve, uint first, int n, uint j, uint last_span) {
   REAL v[BLOCK];
+  REAL positions_of_block[BLOCK];
+  block_positions(curve, first, positions_of_block);
   for (int i = 0; i < BLOCK; ++i) {
-    const REAL x = block_position(curve, first + uint(i));
+    const REAL x = positions_of_block[i];
     bool next = x >= next_begin(n);  // past l_{j+1}
     REAL N[BASIS];
     REAL T[BASIS];
