@@ -33,14 +33,21 @@ fi
 # Older OpenBLAS needs these on some processors; they slow a current one: unset for the
 # SciPy timings only, and keep BLAS to one thread like our side.
 py() { env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 /usr/bin/python3 "$@"; }
-best_of_3() {  # wall seconds of the fastest of three runs of "$@"
-  local best=""
-  for _ in 1 2 3; do
-    local start end
-    start=$(date +%s.%N); "$@" >/dev/null; end=$(date +%s.%N)
-    best=$(echo "$start $end $best" | awk '{t = $2 - $1; if ($3 == "" || t < $3) print t; else print $3}')
-  done
-  echo "$best"
+e2e_run() {  # wall seconds of one end-to-end job $1 (below), its output removed first
+  local out="$work/$1.f32" start end
+  local sample=("$build/host/bspline" sample "$work/pts.npy" --count 10000000 -o "$out")
+  rm -f "$out"  # replacing a file would add its unlinking to the run that replaces it
+  start=$(date +%s.%N)
+  case $1 in
+    cpu) "${sample[@]}" --device cpu ;;
+    one) "${sample[@]}" --device cpu --threads 1 ;;
+    auto) "${sample[@]}" --device auto ;;
+    gpu32) "${sample[@]}" --device gpu --precision f32 ;;
+    gpu64) "${sample[@]}" --device gpu --precision f64 ;;
+    scipy) py "$here/scipy_bench.py" --job "$work/pts.npy" 10000000 "$out" ;;
+  esac >/dev/null
+  end=$(date +%s.%N)
+  echo "$start $end" | awk '{print $2 - $1}'
 }
 
 device_bench() {  # bench/$1 with the rest as arguments; with BASELINE, both builds alternating
@@ -118,17 +125,21 @@ fi
 
 echo "== end to end: 10,000,000 samples of an m = 1e6 natural cubic to .f32"
 py "$here/scipy_bench.py" --points 1000000 "$work/pts.npy"
-ours=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 --device cpu -o "$work/ours.f32")
-one=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 --device cpu --threads 1 -o "$work/one.f32")
-auto=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 --device auto -o "$work/auto.f32")
-gpu32=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 --device gpu --precision f32 -o "$work/gpu32.f32")
-gpu64=$(best_of_3 "$build/host/bspline" sample "$work/pts.npy" --count 10000000 --device gpu --precision f64 -o "$work/gpu64.f32")
-theirs=$(best_of_3 py "$here/scipy_bench.py" --job "$work/pts.npy" 10000000 "$work/scipy.f32")
+# The jobs alternate, round by round, each keeping its best time.
+declare -A e2e_best
+for round in $(seq "$rounds"); do
+  for job in cpu one auto gpu32 gpu64 scipy; do
+    time=$(e2e_run "$job")
+    e2e_best[$job]=$(echo "$time ${e2e_best[$job]:-}" | awk '{print ($2 == "" || $1 < $2) ? $1 : $2}')
+  done
+done
+ours=${e2e_best[cpu]} one=${e2e_best[one]} auto=${e2e_best[auto]}
+gpu32=${e2e_best[gpu32]} gpu64=${e2e_best[gpu64]} theirs=${e2e_best[scipy]}
 echo "bspline sample   ${ours} s (--device cpu), ${one} s (--device cpu --threads 1), ${auto} s (--device auto), ${gpu32} s (--device gpu --precision f32), ${gpu64} s (--device gpu --precision f64)"
 echo "SciPy job        ${theirs} s   (python3 start-up, np.load, make_interp_spline, evaluate, tofile)"
 echo "speed-up         $(echo "$ours $one $auto $gpu32 $gpu64 $theirs" | awk '{printf "%.2fx cpu (target >= 10x), %.2fx cpu on 1 thread, %.2fx auto, %.2fx gpu f32, %.2fx gpu f64", $6 / $1, $6 / $2, $6 / $3, $6 / $4, $6 / $5}')"
-if cmp -s "$work/ours.f32" "$work/scipy.f32"; then
+if cmp -s "$work/cpu.f32" "$work/scipy.f32"; then
   echo "outputs          identical, bit for bit"
 else
-  py -c "import numpy as np, sys; a = np.fromfile(sys.argv[1], np.float32); b = np.fromfile(sys.argv[2], np.float32); print('outputs          max |difference| =', float(np.abs(a.astype(float) - b).max()))" "$work/ours.f32" "$work/scipy.f32"
+  py -c "import numpy as np, sys; a = np.fromfile(sys.argv[1], np.float32); b = np.fromfile(sys.argv[2], np.float32); print('outputs          max |difference| =', float(np.abs(a.astype(float) - b).max()))" "$work/cpu.f32" "$work/scipy.f32"
 fi
