@@ -131,8 +131,12 @@ uint evaluate_blocks(uint first_sample, uint w) {
       evaluate_block(curve, team + w * window + lane * uint(BLOCK), n, j, last_span);
       ++w;
       if (w == windows) return w;
-      x_last = span_position(curve, team + w * window + window - 1u, j, last_span, outside, unplaced);
-      if (unplaced || !(x_last >= span_begin(n) && x_last < next_end(n))) break;
+      // The next window's last sample from the anchor (no rule moves a sample inside the
+      // domain), unless it is the grid's last, which lies at range_b exactly.
+      const uint window_last = team + w * window + window - 1u;
+      if (EXTRAPOLATION != int(EXTEND) && is_last(curve, window_last - curve.sample_start)) break;
+      x_last = block_position(curve, window_last);
+      if (!(x_last >= span_begin(n) && x_last < next_end(n))) break;
     }
     // Window w ends past span j + 1: step on a span where it starts in span j + 1, else
     // search again (in a call of its own, after window w one sample at a time).
