@@ -162,19 +162,28 @@ SampleFormat sample_format_for(const std::string& path) {
               "-o " + path + ": unknown output format '" + extension + "' (use .csv, .f32, .f64 or .npy)");
 }
 
-double sample_output_bytes(SampleFormat format, double count, std::size_t dimension) {
-  const auto d = static_cast<double>(dimension);
+namespace {
+// The bytes of one sample in a binary format (each sample the same size); 0 for CSV.
+std::size_t binary_sample_bytes(SampleFormat format, std::size_t dimension) {
   switch (format) {
     case SampleFormat::f32:
-      return count * d * 4;
+      return dimension * sizeof(float);
     case SampleFormat::f64:
-      return count * d * 8;
+      return dimension * sizeof(double);
     case SampleFormat::npy:
-      return 128 + count * (d + 1) * 8;
+      return (dimension + 1) * sizeof(double);  // t, then the values
     case SampleFormat::csv:
-      return count * (d + 1) * 2;  // at least one digit and a separator each
+      return 0;
   }
   return 0;
+}
+}  // namespace
+
+double sample_output_bytes(SampleFormat format, double count, std::size_t dimension) {
+  if (format == SampleFormat::csv)
+    return count * static_cast<double>(dimension + 1) * 2;  // a digit and a separator each
+  const double header = format == SampleFormat::npy ? 128 : 0;
+  return header + count * static_cast<double>(binary_sample_bytes(format, dimension));
 }
 
 SampleWriter::SampleWriter(OutputFile& file, SampleFormat format, std::size_t dimension, std::size_t total,
@@ -218,10 +227,9 @@ void SampleWriter::write(std::span<const double> t, std::span<const double> valu
 void SampleWriter::write_at(std::size_t first, std::span<const double> t, std::span<const double> values,
                             detail::Vector<char>& scratch) const {
   assert(writes_at_positions());
-  const std::size_t sample_bytes = format_ == SampleFormat::f32
-                                       ? dimension_ * sizeof(float)
-                                       : (dimension_ + (writes_positions() ? 1 : 0)) * sizeof(double);
-  file_.write_at(header_bytes_ + static_cast<std::uint64_t>(first) * sample_bytes, encode(t, values, scratch));
+  const std::uint64_t offset =
+      header_bytes_ + static_cast<std::uint64_t>(first) * binary_sample_bytes(format_, dimension_);
+  file_.write_at(offset, encode(t, values, scratch));
 }
 
 std::string_view SampleWriter::encode(std::span<const double> t, std::span<const double> values,
