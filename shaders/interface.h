@@ -21,7 +21,8 @@
 #define BSPLINE_SPEC_WIDE_INDEX 13
 #define BSPLINE_SPEC_ANY_PERIODIC 14
 #define BSPLINE_SPEC_VECTOR_STORE 15
-#define BSPLINE_SPEC_COUNT 16
+#define BSPLINE_SPEC_LATTICE 16
+#define BSPLINE_SPEC_COUNT 17
 
 // Extrapolation modes, the values of bspline::Extrapolation (error is checked on the host).
 #define BSPLINE_MODE_EXTEND 0
@@ -60,7 +61,7 @@
   U coefficient_base;                                                                                \
   U tangent_coefficient_base; /* float32 with TANGENTS: the coefficients of f' */                   \
   U end_base;         /* float32: the end pieces in Taylor form (below) */                          \
-  U periodic;         /* 1: a periodic spline (t_m takes the value at t_0) */                       \
+  U flags;            /* BSPLINE_FLAG_* and float32 grids' lattice (below) */                      \
   U extrapolation;    /* BSPLINE_MODE_* */                                                           \
   U output_base;      /* element index of its first value (a batch's: from target_base) */          \
   U stride;           /* elements from one sample's values to the next */                           \
@@ -81,6 +82,15 @@
 // Taylor form about the end, in units of the end span's width h: sum_i b_i ((t - end) / h)^i
 // with b_i = f^(k+i)(end) h^i / i! from the host, n - k + 1 rows of d at end_base for t_0, as
 // many after them for t_m (evaluate.comp's near_an_end).
+
+// A record's flags: BSPLINE_FLAG_PERIODIC, a periodic spline (t_m takes the value at t_0). float32
+// grids whose t lie where doubles are sparse (host/src/curve_job.cpp's grid_lattice) are rounded
+// to the doubles' spacing q there, as the CPU's t is (shaders/position.glsl's on_lattice): bits
+// BSPLINE_LATTICE_SHIFT.. hold q's biased float exponent (0: no rounding), and
+// BSPLINE_FLAG_ORIGIN_ODD says that t_0 is an odd multiple of q.
+#define BSPLINE_FLAG_PERIODIC 1
+#define BSPLINE_FLAG_ORIGIN_ODD 2
+#define BSPLINE_LATTICE_SHIFT 8
 
 // The dispatch's own fields, after the single curve's record in the push constants.
 #define BSPLINE_DISPATCH_UINTS 5

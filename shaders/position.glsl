@@ -66,7 +66,7 @@ REAL sample_position(CurveRecord curve, uint g, out bool outside) {
       if (x < a) x += period;
     }
   }
-  if (ANY_PERIODIC != 0 && x == b && curve.periodic != 0u) x = a;  // exact periodicity at the seam
+  if (ANY_PERIODIC != 0 && x == b && (curve.flags & BSPLINE_FLAG_PERIODIC) != 0u) x = a;  // exact periodicity at the seam
   return x;
 }
 
@@ -143,7 +143,7 @@ vec2 exact_position(CurveRecord curve, uint g, out bool outside, out bool moved)
       x = pair_sum(a, x);
     }
   }
-  if (ANY_PERIODIC != 0 && curve.periodic != 0u && pair_equal(x, b)) x = a;  // exact periodicity at the seam
+  if (ANY_PERIODIC != 0 && (curve.flags & BSPLINE_FLAG_PERIODIC) != 0u && pair_equal(x, b)) x = a;  // exact periodicity at the seam
   return x;
 }
 
@@ -158,12 +158,52 @@ REAL anchor_low = REAL(0);
 REAL step_high = REAL(0);
 REAL step_low = REAL(0);
 
-// Splits `curve`'s step for span_position (once per curve an invocation takes).
+// LATTICE: a grid's samples at the double t. Where doubles are sparse at the curve's t (about
+// 2^-26 of its narrowest interval apart or more), the CPU's t = i * step + a, rounded to the
+// doubles' spacing q, lies up to q / 2 from the grid's exact point, which float resolves inside
+// an interval. So each sample's position in the frame is rounded to a multiple of q (the
+// frame's origin l_j is one: the host takes the curve's t in one binade), ties to an even
+// multiple in t, as double's rounding. The anchor stays exact.
+REAL lattice = REAL(0);  // q, a power of 2 (0: the curve is not rounded)
+REAL lattice_inverse = REAL(0);
+bool origin_odd = false;  // whether t_0 / q is odd
+bool frame_odd = false;   // whether l_j / q is odd for the frame of the anchor
+
+// Whether the pair p, a multiple of q in both parts, is an odd multiple of q.
+bool odd_multiple(vec2 p) {
+  const vec2 k = p * lattice_inverse;
+  const vec2 parity = k - 2.0 * floor(k * 0.5);  // 0 or 1 each
+  return parity.x != parity.y;
+}
+
+// The position near + rest in the anchor's frame (u = t - l_j, near and rest carrying it to
+// about 48 bits), rounded to a multiple of q as double's rounding rounds t.
+REAL on_lattice(REAL near, REAL rest) {
+  precise REAL u = near + rest;
+  if (LATTICE == 0) return u;
+  precise REAL scaled = near * lattice_inverse;
+  const REAL whole = roundEven(scaled);
+  precise REAL fraction = (scaled - whole) + rest * lattice_inverse;
+  REAL nearest = roundEven(fraction);  // -1, 0 or 1
+  const bool tie = abs(fraction - nearest) == 0.5;
+  if (tie && (mod(whole + nearest, 2.0) != 0.0) != frame_odd) nearest = 2.0 * fraction - nearest;
+  precise REAL rounded = (whole + nearest) * lattice;
+  return lattice == REAL(0) ? u : rounded;
+}
+
+// Splits `curve`'s step for span_position, and reads its lattice (once per curve an invocation
+// takes).
 void split_step(CurveRecord curve) {
   const int bits = findMSB(LANES * RUN - 1) + 1;  // of the largest index difference
   step_high = uintBitsToFloat(floatBitsToUint(curve.step.x) & (0xffffffffu << uint(bits)));
   precise REAL rest = curve.step.x - step_high;
   step_low = rest + curve.step.y;
+  if (LATTICE != 0) {
+    const uint biased = (curve.flags >> BSPLINE_LATTICE_SHIFT) & 0xffu;  // q's float exponent
+    lattice = biased == 0u ? REAL(0) : uintBitsToFloat(biased << 23);
+    lattice_inverse = biased == 0u ? REAL(0) : uintBitsToFloat((254u - biased) << 23);
+    origin_odd = (curve.flags & BSPLINE_FLAG_ORIGIN_ODD) != 0u;
+  }
 }
 
 // Sample g, at the pair u in the cached span's frame, becomes the anchor (grids only; none where
@@ -179,9 +219,12 @@ void set_anchor(uint g, vec2 u, bool moved) {
 // neighbours may follow it: the hi parts' difference is exact where they are close (Sterbenz),
 // so the position keeps its digits however large t and the knot are.
 REAL place_in_span(CurveRecord curve, uint g, uint j, vec2 t, bool moved) {
-  const vec2 u = pair_sum(t, -knot_pair(curve.knot_base + j));
+  const vec2 knot = knot_pair(curve.knot_base + j);
+  const vec2 u = pair_sum(t, -knot);
   set_anchor(g, u, moved);
-  return u.x;
+  if (LATTICE == 0 || EXPLICIT != 0) return u.x;
+  frame_odd = origin_odd != odd_multiple(knot);
+  return on_lattice(u.x, u.y);
 }
 
 // The cache leaves its span for the next: the anchor's position moves into the new frame, less
@@ -190,12 +233,18 @@ void follow_frame(REAL remainder) {
   const vec2 moved = pair_sum(vec2(anchor_position, anchor_low), -vec2(span_width, remainder));
   anchor_position = moved.x;
   anchor_low = moved.y;
+  if (LATTICE != 0) frame_odd = frame_odd != odd_multiple(vec2(span_width, remainder));
 }
 
 // Sample g's position in the cached span's frame from the anchor: k * step_high is exact, its sum
 // with the anchor's hi rounds once to the (small) result, and the rest adds the low parts.
 REAL anchored_position(uint g) {
   const REAL k = REAL(int(g - anchor_sample));
+  if (LATTICE != 0) {  // the sum's rounding error kept, for the rounding to q
+    const vec2 near = two_sum(k * step_high, anchor_position);
+    precise REAL rest = (k * step_low + anchor_low) + near.y;
+    return on_lattice(near.x, rest);
+  }
   precise REAL near = k * step_high + anchor_position;
   precise REAL rest = k * step_low + anchor_low;
   precise REAL u = near + rest;
@@ -223,6 +272,10 @@ REAL block_position(CurveRecord curve, uint g) { return anchored_position(g); }
 // each next one i steps on (i * step_high is exact), so a sample costs three additions; about
 // an ulp of the span's width further from exact than anchored_position.
 void block_positions(CurveRecord curve, uint first, out REAL x[BLOCK]) {
+  if (LATTICE != 0) {
+    for (int i = 0; i < BLOCK; ++i) x[i] = anchored_position(first + uint(i));
+    return;
+  }
   const REAL k = REAL(int(first - anchor_sample));
   precise REAL near = k * step_high + anchor_position;
   precise REAL rest = k * step_low + anchor_low;

@@ -23,6 +23,7 @@ add_executable(bspline_tests
   test_vector_stores.cpp
   test_batch.cpp
   test_float32.cpp
+  test_float32_grids.cpp
   test_plot.cpp
   test_limits.cpp
   test_long_runs.cpp

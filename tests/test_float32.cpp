@@ -1,5 +1,5 @@
 // float32 on the device against the exact spline (the spline's own double coefficients,
-// evaluated in long double) at the same double t (a grid's exact points), relative to max
+// evaluated in long double) at the same double t (a grid's: numpy.linspace's), relative to max
 // |f^(k)| over the samples (per curve, all components). Degrees 1..7 within 2e-6 on ordinary,
 // long, offset and tiny domains, uniform grids (past both ends, dense enough for the vec4
 // blocks, and near the far end of a long domain) and explicit positions, in every extrapolation
@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "bspline/error.hpp"
+#include "bspline/grid.hpp"
 #include "bspline/interpolate.hpp"
 #include "bspline/vulkan/evaluator.hpp"
 #include "helpers.hpp"
@@ -105,24 +106,12 @@ std::vector<Samples> samples_for(const Spline& spline) {
   return all;
 }
 
-// The samples' double t, and for a grid how far each grid point a + i * step (exactly) lies
-// from it: float32 places its grid at those points, float64 (as the CPU) at t = i * step + a
-// rounded, which at |t| = 1e9 is up to 6e-8 away.
-struct Positions {
-  std::vector<double> t;
-  std::vector<long double> beyond_t;  // grids: a + i * step - t (empty for explicit positions)
-};
-Positions positions_of(const Samples& s) {
-  if (s.count == 0) return {s.at, {}};
-  Positions p{std::vector<double>(s.count), std::vector<long double>(s.count)};
-  const double step = (s.b - s.a) / static_cast<double>(s.count - 1);
-  for (std::size_t i = 0; i < s.count; ++i) {
-    p.t[i] = static_cast<double>(i) * step + s.a;
-    p.beyond_t[i] = static_cast<long double>(s.a) + static_cast<long double>(i) * step - p.t[i];
-  }
-  p.t.back() = s.b;
-  p.beyond_t.back() = 0;
-  return p;
+// The samples' double t: a grid's as the CPU places it (numpy.linspace's rule).
+std::vector<double> positions_of(const Samples& s) {
+  if (s.count == 0) return s.at;
+  std::vector<double> t(s.count);
+  grid_positions(0, s.count, s.a, s.b, t);
+  return t;
 }
 
 // The exact spline: f^(k) of the spline's own knots and coefficients (taken as exact), by its
@@ -177,26 +166,16 @@ class ExactSpline {
   std::vector<std::vector<long double>> by_order_;
 };
 
-// max |gpu - exact| / max |exact| over the samples: the exact spline at t, and for a grid at its
-// exact points (first order in the distance, f^(k)(t) + f^(k+1)(t) (point - t), which leaves
-// terms of 1e-30). At a knot the n-th derivative jumps: a sample within float's resolution of
-// one (1e-6 of the neighbouring intervals) may take either side's value.
-double worst_error(ExactSpline& exact_spline, const Spline& spline, const Positions& p, const std::vector<double>& gpu,
-                   int order, Extrapolation mode) {
-  const std::vector<double>& t = p.t;
+// max |gpu - exact| / max |exact| over the samples, the exact spline at each sample's double t.
+// At a knot the n-th derivative jumps: a sample within float's resolution of one (1e-6 of the
+// neighbouring intervals) may take either side's value.
+double worst_error(ExactSpline& exact_spline, const Spline& spline, const std::vector<double>& t,
+                   const std::vector<double>& gpu, int order, Extrapolation mode) {
   const std::size_t d = spline.dimension();
-  std::vector<double> exact(t.size() * d), slope(t.size() * d);
+  std::vector<double> exact(t.size() * d);
   for (std::size_t i = 0; i < t.size(); ++i) {
     const std::vector<double> v = exact_spline.value(t[i], order, mode);
     std::copy(v.begin(), v.end(), exact.begin() + static_cast<std::ptrdiff_t>(i * d));
-  }
-  if (!p.beyond_t.empty()) {
-    spline.evaluate(t, slope, order + 1, mode);
-    for (std::size_t i = 0; i < exact.size(); ++i) {
-      const bool clamped =
-          mode == Extrapolation::clamp && !(t[i / d] > spline.domain_begin() && t[i / d] < spline.domain_end());
-      if (!clamped) exact[i] += static_cast<double>(slope[i] * p.beyond_t[i / d]);
-    }
   }
   double scale = 0;
   for (double v : exact) {
@@ -297,12 +276,12 @@ Measured measure(const Context& context, int first_degree, int last_degree, cons
           std::vector<Extrapolation> modes = {Extrapolation::extend, Extrapolation::clamp, Extrapolation::nan};
           if (periodic) modes = {Extrapolation::periodic, Extrapolation::nan};
           for (const Samples& s : samples_for(spline)) {
-            const Positions t = positions_of(s);
+            const std::vector<double> t = positions_of(s);
             for (Extrapolation mode : modes) {
               for (int order = 0; order <= degree; ++order) {
                 if (mode != modes.front() && (s.name != "grid" || order > 1)) continue;
                 if (few && ((order > 1 && order < degree) || s.name == "dense")) continue;
-                if (!carried(t.t, order, mode)) continue;
+                if (!carried(t, order, mode)) continue;
                 const double error = worst_error(exact_spline, spline, t, run(evaluator, s, order, mode), order, mode);
                 double& worst = measured.by_domain[domain.name];
                 worst = std::max(worst, error);

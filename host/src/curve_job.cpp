@@ -56,8 +56,7 @@ bool vec4_blocks(const CurveJob& job, const DispatchShape& shape) {
   const bool form = !shape.batch && !shape.tangents && !job.explicit_positions && curve.dimension == 1 &&
                     job.placement.stride == 1 && (shape.target_base + job.placement.output_base) % 4 == 0 &&
                     shape.lanes > 1 && shape.run % 4 == 0;
-  const bool grid =
-      job.range_a < job.range_b && job.range_a >= curve.domain.begin && job.range_b <= curve.domain.end;
+  const bool grid = job.range_a < job.range_b && job.range_a >= curve.domain.begin && job.range_b <= curve.domain.end;
   const bool dense = job.samples >= 8 * static_cast<std::size_t>(shape.lanes) * curve.intervals;
   return shape.cpu_device && form && grid && dense;
 }
@@ -154,6 +153,29 @@ void check_float32(const DeviceCurve& curve, const SampleRequest& request, int o
   }
 }
 
+// float32 grids at the double t: the record's lattice flags (shaders/interface.h) where doubles
+// are so sparse at the samples' t that rounding a grid point to double (as the CPU's
+// t = i * step + a does) moves it by more than 2^-28 of the narrowest knot interval, a
+// difference float's resolution inside the interval would show; 0 elsewhere, where the grid's
+// points are placed exactly, within float's resolution of the double t. The shader rounds to
+// one spacing q, so it takes the job's t and the domain in one binade [2^E, 2^(E+1)) (every
+// knot there is a multiple of q), and q in float's normal range; where they cross a power of
+// two or 0, the grid's points stay exact (at most q / 2 from the double t).
+std::uint32_t grid_lattice(const DeviceCurve& curve, const SampleRequest& request) {
+  if (request.positions || request.count < 2) return 0;
+  const double lowest = std::min({request.a, request.b, curve.domain.begin});
+  const double highest = std::max({request.a, request.b, curve.domain.end});
+  if (!(lowest > 0 || highest < 0)) return 0;  // 0 in between
+  const double nearest = std::min(std::abs(lowest), std::abs(highest));
+  const double farthest = std::max(std::abs(lowest), std::abs(highest));
+  const int exponent = std::ilogb(farthest) - std::numeric_limits<double>::digits + 1;  // of q
+  if (std::ilogb(nearest) != std::ilogb(farthest) || exponent < -126 || exponent > 126) return 0;
+  if (!(std::ldexp(1.0, exponent) > 0x1p-27 * curve.narrowest)) return 0;
+  // t_0 / q is an integer below 2^53, exactly.
+  const bool odd = std::fmod(std::ldexp(curve.domain.begin, -exponent), 2.0) != 0.0;
+  return static_cast<std::uint32_t>(exponent + 127) << BSPLINE_LATTICE_SHIFT | (odd ? BSPLINE_FLAG_ORIGIN_ODD : 0u);
+}
+
 }  // namespace
 
 CurveJob make_curve_job(const DeviceCurve& curve, const SampleRequest& request, int order,
@@ -177,6 +199,7 @@ CurveJob make_curve_job(const DeviceCurve& curve, const SampleRequest& request, 
     job.range_a = request.a;
     job.range_b = request.b;
     job.step = job.samples > 1 ? (request.b - request.a) / static_cast<double>(job.samples - 1) : 0.0;
+    if (precision == Precision::f32) job.lattice = grid_lattice(curve, request);
   }
   job.placement.stride = curve.dimension;
   return job;
@@ -208,7 +231,7 @@ CurveRecord<Real> record_of(const CurveJob& job, std::size_t first) {
   r.coefficient_base = static_cast<std::uint32_t>(job.shader.coefficient_base);
   r.tangent_coefficient_base = static_cast<std::uint32_t>(job.shader.tangent_coefficient_base);
   r.end_base = static_cast<std::uint32_t>(job.shader.end_base);
-  r.periodic = curve.domain.periodic ? 1u : 0u;
+  r.flags = (curve.domain.periodic ? BSPLINE_FLAG_PERIODIC : 0u) | job.lattice;
   r.extrapolation = job.mode;
   r.output_base = static_cast<std::uint32_t>(job.placement.output_base);
   r.stride = static_cast<std::uint32_t>(job.placement.stride);
@@ -235,7 +258,8 @@ namespace {
 
 // What specialization() and job_run() read of a dispatch's jobs.
 struct JobTotals {
-  bool one_degree = true, one_dimension = true, one_mode = true, any_explicit = false, any_periodic = false;
+  bool one_degree = true, one_dimension = true, one_mode = true, any_explicit = false, any_periodic = false,
+       any_lattice = false;
   int max_degree = 1;
   std::size_t max_dimension = 1, samples = 0, intervals = 0;
 };
@@ -249,6 +273,7 @@ JobTotals totals_of(std::span<const CurveJob> jobs) {
     t.one_mode = t.one_mode && job.mode == front.mode;
     t.any_explicit = t.any_explicit || job.explicit_positions;
     t.any_periodic = t.any_periodic || job.curve->domain.periodic;
+    t.any_lattice = t.any_lattice || job.lattice != 0;
     t.max_degree = std::max(t.max_degree, job.shader.degree);
     t.max_dimension = std::max(t.max_dimension, job.curve->dimension);
     t.samples += job.samples;
@@ -273,8 +298,8 @@ Specialization specialization(std::span<const CurveJob> jobs, const DispatchShap
   const DeviceCurve& first = *jobs.front().curve;
   const ShaderSpline& front = jobs.front().shader;
   const JobTotals t = totals_of(jobs);
-  const auto [one_degree, one_dimension, one_mode, any_explicit, any_periodic, max_degree, max_dimension, samples,
-              intervals] = t;
+  const auto [one_degree, one_dimension, one_mode, any_explicit, any_periodic, any_lattice, max_degree, max_dimension,
+              samples, intervals] = t;
   DispatchShape fitted = shape;
   fitted.run = run_of(t, shape);
   const std::int32_t walk = walk_knots(any_explicit, samples, intervals);
@@ -297,6 +322,7 @@ Specialization specialization(std::span<const CurveJob> jobs, const DispatchShap
   s.wide_index = wide_index(shape.dispatch_samples);
   s.any_periodic = any_periodic ? 1 : 0;
   s.vector_store = vector_store(jobs, shape, one_dimension);
+  s.lattice = any_lattice && !any_explicit ? 1 : 0;
   s.vec4_blocks = jobs.size() == 1 && vec4_blocks(jobs.front(), fitted) ? 1 : 0;
   return at_target(s, shape.target_base);
 }

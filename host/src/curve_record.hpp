@@ -68,7 +68,7 @@ static_assert(static_cast<int>(Extrapolation::periodic) == BSPLINE_MODE_PERIODIC
 struct Specialization {
   std::int32_t degree = 0, dimension = 0, derivative = 0, workgroup = 64, run = 1, max_degree = 1, max_dimension = 1,
                batch = 0, tangents = 0, lanes = 1, explicit_positions = 0, extrapolation = -1, walk = 1, wide_index = 1,
-               any_periodic = 1, vector_store = 0;
+               any_periodic = 1, vector_store = 0, lattice = 0;
   std::int32_t vec4_blocks = 0;  // not a constant: the module
   auto operator<=>(const Specialization&) const = default;
 };
@@ -89,6 +89,7 @@ BSPLINE_SPEC_AT(walk, BSPLINE_SPEC_WALK);
 BSPLINE_SPEC_AT(wide_index, BSPLINE_SPEC_WIDE_INDEX);
 BSPLINE_SPEC_AT(any_periodic, BSPLINE_SPEC_ANY_PERIODIC);
 BSPLINE_SPEC_AT(vector_store, BSPLINE_SPEC_VECTOR_STORE);
+BSPLINE_SPEC_AT(lattice, BSPLINE_SPEC_LATTICE);
 BSPLINE_SPEC_AT(vec4_blocks, BSPLINE_SPEC_COUNT);
 #undef BSPLINE_SPEC_AT
 

@@ -1,0 +1,129 @@
+// float32 grids at the double t. Where doubles are sparse at t (|t| = 1e9, where they lie
+// 1.2e-7 apart, beside intervals of 2e-2 and 2e-5), the CPU's grid point t = i * step + a
+// (numpy.linspace's rule) is rounded to double's spacing, up to 6e-8 from the exact
+// a + i * step. The float32 shader rounds its grid samples the same way, ties to even: with a
+// dyadic step finer than that spacing every other sample is a tie. Judged against the CPU's
+// float64 at the same t, relative to max |f^(k)| over the samples, through each path a float32
+// grid takes: streamed in vec4 blocks (d = 1, dense) and one sample at a time (d = 2, sparse,
+// past both ends), into a device buffer, and in a batch beside an ordinary curve.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "bspline/grid.hpp"
+#include "bspline/interpolate.hpp"
+#include "bspline/vulkan/batch.hpp"
+#include "bspline/vulkan/buffer.hpp"
+#include "bspline/vulkan/evaluator.hpp"
+#include "bspline/vulkan/testing.hpp"
+#include "helpers.hpp"
+#include "vulkan_fixture.hpp"
+
+using namespace bspline;
+using namespace bspline::vulkan;
+using helpers::Vulkan;
+
+namespace {
+
+// m intervals of width / m from a, values of a few periods of cosines, d components.
+Spline offset_spline(double a, double width, std::size_t m, int degree, std::size_t d) {
+  std::vector<double> t(m + 1), p((m + 1) * d);
+  for (std::size_t i = 0; i <= m; ++i) {
+    t[i] = a + width * static_cast<double>(i) / static_cast<double>(m);
+    const double u = static_cast<double>(i) / static_cast<double>(m);
+    for (std::size_t k = 0; k < d; ++k) p[i * d + k] = std::cos(21 * u + static_cast<double>(k));
+  }
+  return interpolate({t, p, d}, degree, Boundary::natural());
+}
+
+// max |got - cpu| / max |cpu| with the CPU's f^(order) on `count` grid samples over [a, b].
+double grid_error(const Spline& s, std::size_t count, double a, double b, int order, const std::vector<double>& got) {
+  std::vector<double> t(count), cpu(count * s.dimension());
+  grid_positions(0, count, a, b, t);
+  s.evaluate(t, cpu, order, Extrapolation::extend, 1);
+  double scale = 0, worst = 0;
+  for (double v : cpu) scale = std::max(scale, std::abs(v));
+  EXPECT_EQ(got.size(), cpu.size());
+  for (std::size_t i = 0; i < std::min(got.size(), cpu.size()); ++i) {
+    worst = std::max(worst, std::abs(got[i] - cpu[i]) / scale);
+  }
+  return worst;
+}
+
+std::vector<double> streamed(Evaluator& evaluator, std::size_t count, double a, double b, int order) {
+  std::vector<double> out;
+  evaluator.evaluate_uniform(count, a, b, order, Extrapolation::extend, [&](std::size_t, std::span<const double> v) {
+    out.insert(out.end(), v.begin(), v.end());
+  });
+  return out;
+}
+
+struct Case {
+  const char* name;
+  double a, width;
+  std::size_t m;
+  std::size_t count;  // samples over the domain, or past both ends by `beyond` intervals
+  double beyond;
+  std::size_t d;
+};
+
+}  // namespace
+
+TEST_F(Vulkan, Float32GridsLieAtTheDoubleT) {
+  const Case cases[] = {
+      {"dense, at the doubles' ties", -1e9, 0x1p-10, 50, (std::size_t{1} << 14) + 1, 0, 1},
+      {"dense, t_0 between doubles' ties", -1e9 - 0.3, 0x1p-10, 37, (std::size_t{1} << 14) + 1, 0, 1},
+      {"dense", 3e9, 1.0, 41, 400'001, 0, 1},
+      {"sparse, past both ends", -1e9, 1.0, 50, 1501, 2, 2},
+  };
+  double worst = 0;
+  for (const Case& c : cases) {
+    for (int degree : {1, 3, 5}) {
+      const Spline s = offset_spline(c.a, c.width, c.m, degree, c.d);
+      const double h = c.width / static_cast<double>(c.m);
+      const double a = s.domain_begin() - c.beyond * h, b = s.domain_end() + c.beyond * h;
+      Evaluator evaluator(*context_, s, Precision::f32);
+      for (int order = 0; order < degree; ++order) {
+        const double error = grid_error(s, c.count, a, b, order, streamed(evaluator, c.count, a, b, order));
+        EXPECT_LE(error, 2e-6) << c.name << " degree " << degree << " order " << order;
+        worst = std::max(worst, error);
+        if (c.d == 1 && c.beyond == 0) {
+          EXPECT_TRUE(bspline::vulkan::testing::last_job_took_vec4_blocks(evaluator)) << c.name;
+        }
+      }
+      // Into a device buffer: the streamed job's bits.
+      Buffer buffer(*context_, c.count * c.d * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+      evaluator.evaluate_uniform_into(buffer.handle(), 0, c.count, a, b, 0);
+      const float* into = static_cast<const float*>(buffer.mapped());
+      const std::vector<double> alone = streamed(evaluator, c.count, a, b, 0);
+      for (std::size_t i = 0; i < alone.size(); ++i) ASSERT_EQ(static_cast<double>(into[i]), alone[i]) << c.name << i;
+    }
+  }
+  std::printf("[ measured ] float32 grids at |t| = 1e9 against the CPU's float64 at the double t: worst %.3g\n", worst);
+}
+
+// A batch rounds the curve whose t needs it and leaves its neighbour (an ordinary domain) as it
+// is: both within the bound of the CPU at the double t.
+TEST_F(Vulkan, Float32BatchGridsLieAtTheDoubleT) {
+  const std::vector<Spline> splines = {offset_spline(-1e9, 0x1p-10, 50, 3, 1), offset_spline(0.0, 10.0, 30, 3, 2)};
+  Batch batch(*context_, splines, Precision::f32);
+  const std::vector<CurveRequest> requests = {{(std::size_t{1} << 14) + 1, {}, {}}, {2001, {}, {}}};
+  double worst = 0;
+  for (int order : {0, 1, 2}) {
+    BatchPlacement placement;
+    const std::vector<double> values = batch.evaluate(requests, order, {}, &placement);
+    for (std::size_t i = 0; i < splines.size(); ++i) {
+      const Spline& s = splines[i];
+      const std::size_t n = requests[i].count * s.dimension();
+      const std::vector<double> got(values.begin() + static_cast<std::ptrdiff_t>(placement.positions[i]),
+                                    values.begin() + static_cast<std::ptrdiff_t>(placement.positions[i] + n));
+      const double error = grid_error(s, requests[i].count, s.domain_begin(), s.domain_end(), order, got);
+      EXPECT_LE(error, 2e-6) << "curve " << i << " order " << order;
+      worst = std::max(worst, error);
+    }
+  }
+  std::printf("[ measured ] float32 batch grids against the CPU's float64 at the double t: worst %.3g\n", worst);
+}
