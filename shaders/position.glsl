@@ -20,6 +20,7 @@ REAL not_a_number() {
 }
 
 uint mode_of(CurveRecord curve) { return EXTRAPOLATION >= 0 ? uint(EXTRAPOLATION) : curve.extrapolation; }
+bool is_periodic(CurveRecord curve) { return (curve.flags & BSPLINE_FLAG_PERIODIC) != 0u; }
 
 // Whether sample g is the curve's last, which lies at range_b exactly.
 bool is_last(CurveRecord curve, uint local) {
@@ -66,7 +67,7 @@ REAL sample_position(CurveRecord curve, uint g, out bool outside) {
       if (x < a) x += period;
     }
   }
-  if (ANY_PERIODIC != 0 && x == b && (curve.flags & BSPLINE_FLAG_PERIODIC) != 0u) x = a;  // exact periodicity at the seam
+  if (ANY_PERIODIC != 0 && x == b && is_periodic(curve)) x = a;  // exact periodicity at the seam
   return x;
 }
 
@@ -143,7 +144,7 @@ vec2 exact_position(CurveRecord curve, uint g, out bool outside, out bool moved)
       x = pair_sum(a, x);
     }
   }
-  if (ANY_PERIODIC != 0 && (curve.flags & BSPLINE_FLAG_PERIODIC) != 0u && pair_equal(x, b)) x = a;  // exact periodicity at the seam
+  if (ANY_PERIODIC != 0 && is_periodic(curve) && pair_equal(x, b)) x = a;  // exact periodicity at the seam
   return x;
 }
 
@@ -158,12 +159,12 @@ REAL anchor_low = REAL(0);
 REAL step_high = REAL(0);
 REAL step_low = REAL(0);
 
-// LATTICE: a grid's samples at the double t. Where doubles are sparse at the curve's t (about
-// 2^-26 of its narrowest interval apart or more), the CPU's t = i * step + a, rounded to the
-// doubles' spacing q, lies up to q / 2 from the grid's exact point, which float resolves inside
-// an interval. So each sample's position in the frame is rounded to a multiple of q (the
-// frame's origin l_j is one: the host takes the curve's t in one binade), ties to an even
-// multiple in t, as double's rounding. The anchor stays exact.
+// LATTICE: a grid's samples at the double t. Where doubles are sparse at the curve's t (more
+// than 2^-27 of its narrowest interval apart: host/src/curve_job.cpp), the CPU's
+// t = i * step + a, rounded to the doubles' spacing q, lies up to q / 2 from the grid's exact
+// point, which float resolves inside an interval. So each sample's position in the frame is
+// rounded to a multiple of q (the frame's origin l_j is one: the host takes the curve's t in
+// one binade), ties to an even multiple in t, as double's rounding. The anchor stays exact.
 REAL lattice = REAL(0);  // q, a power of 2 (0: the curve is not rounded)
 REAL lattice_inverse = REAL(0);
 bool origin_odd = false;  // whether t_0 / q is odd
