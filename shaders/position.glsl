@@ -82,14 +82,17 @@ REAL block_position(CurveRecord curve, uint g) {
   bool outside;
   return sample_position(curve, g, outside);
 }
-// The BLOCK consecutive samples from `first` the same way, one by one.
-void block_positions(CurveRecord curve, uint first, out REAL x[BLOCK]) {
+// The BLOCK consecutive samples from `first` the same way, one by one, in the frames of the
+// span cache and the _next cache (vec4 blocks; float64: both t).
+void block_positions(CurveRecord curve, uint first, out REAL x[BLOCK], out REAL x_next[BLOCK]) {
   for (int i = 0; i < BLOCK; ++i) x[i] = block_position(curve, first + uint(i));
+  x_next = x;
 }
 // The cache moves on from span j, and sample g in its new span: t does not move (float32's
 // frame does).
 void split_step(CurveRecord curve) {}
 void follow_frame(REAL remainder) {}
+void next_frame_anchor() {}
 REAL interior_position(CurveRecord curve, uint g, uint j, REAL x) { return x; }
 
 // Searches sample g's span, loads it into the cache unless it is there, and gives its position.
@@ -177,9 +180,9 @@ bool odd_multiple(vec2 p) {
   return parity.x != parity.y;
 }
 
-// The position near + rest in the anchor's frame (u = t - l_j, near and rest carrying it to
-// about 48 bits), rounded to a multiple of q as double's rounding rounds t.
-REAL on_lattice(REAL near, REAL rest) {
+// The position near + rest in a frame (u = t - l_j, near and rest carrying it to about 48
+// bits; odd_frame: l_j / q is odd), rounded to a multiple of q as double's rounding rounds t.
+REAL on_lattice(REAL near, REAL rest, bool odd_frame) {
   precise REAL u = near + rest;
   if (LATTICE == 0) return u;
   precise REAL scaled = near * lattice_inverse;
@@ -187,7 +190,7 @@ REAL on_lattice(REAL near, REAL rest) {
   precise REAL fraction = (scaled - whole) + rest * lattice_inverse;
   REAL nearest = roundEven(fraction);  // -1, 0 or 1
   const bool tie = abs(fraction - nearest) == 0.5;
-  if (tie && (mod(whole + nearest, 2.0) != 0.0) != frame_odd) nearest = 2.0 * fraction - nearest;
+  if (tie && (mod(whole + nearest, 2.0) != 0.0) != odd_frame) nearest = 2.0 * fraction - nearest;
   precise REAL rounded = (whole + nearest) * lattice;
   return lattice == REAL(0) ? u : rounded;
 }
@@ -225,7 +228,7 @@ REAL place_in_span(CurveRecord curve, uint g, uint j, vec2 t, bool moved) {
   set_anchor(g, u, moved);
   if (LATTICE == 0 || EXPLICIT != 0) return u.x;
   frame_odd = origin_odd != odd_multiple(knot);
-  return on_lattice(u.x, u.y);
+  return on_lattice(u.x, u.y, frame_odd);
 }
 
 // The cache leaves its span for the next: the anchor's position moves into the new frame, less
@@ -237,20 +240,23 @@ void follow_frame(REAL remainder) {
   if (LATTICE != 0) frame_odd = frame_odd != odd_multiple(vec2(span_width, remainder));
 }
 
-// Sample g's position in the cached span's frame from the anchor: k * step_high is exact, its sum
-// with the anchor's hi rounds once to the (small) result, and the rest adds the low parts.
-REAL anchored_position(uint g) {
+// Sample g's position in the frame where the anchor lies at the pair `anchor` (of parity
+// odd_frame under LATTICE): k * step_high is exact, its sum with the anchor's hi rounds once to
+// the (small) result, and the rest adds the low parts.
+REAL position_from(vec2 anchor, bool odd_frame, uint g) {
   const REAL k = REAL(int(g - anchor_sample));
   if (LATTICE != 0) {  // the sum's rounding error kept, for the rounding to q
-    const vec2 near = two_sum(k * step_high, anchor_position);
-    precise REAL rest = (k * step_low + anchor_low) + near.y;
-    return on_lattice(near.x, rest);
+    const vec2 near = two_sum(k * step_high, anchor.x);
+    precise REAL rest = (k * step_low + anchor.y) + near.y;
+    return on_lattice(near.x, rest, odd_frame);
   }
-  precise REAL near = k * step_high + anchor_position;
-  precise REAL rest = k * step_low + anchor_low;
+  precise REAL near = k * step_high + anchor.x;
+  precise REAL rest = k * step_low + anchor.y;
   precise REAL u = near + rest;
   return u;
 }
+// Sample g's position in the cached span's frame from the anchor.
+REAL anchored_position(uint g) { return position_from(vec2(anchor_position, anchor_low), frame_odd, g); }
 
 // Sample g's position in span j's frame from the anchor: a few float operations, all a sample
 // costs. `unplaced` where that does not hold (the sample leaves the cached spans, is the grid's
@@ -269,20 +275,56 @@ REAL span_position(CurveRecord curve, uint g, uint j, uint last_span, out bool o
 // The same where the caller knows it lies in the cached spans (vec4 blocks: a uniform grid
 // inside the domain, its windows' ends checked).
 REAL block_position(CurveRecord curve, uint g) { return anchored_position(g); }
-// The BLOCK consecutive samples from `first` the same way: the first one's hi and lo parts, and
-// each next one i steps on (i * step_high is exact), so a sample costs three additions; about
-// an ulp of the span's width further from exact than anchored_position.
-void block_positions(CurveRecord curve, uint first, out REAL x[BLOCK]) {
+// The BLOCK consecutive samples from `first` the same way, in the frame where the anchor lies
+// at `anchor`: the first one's hi and lo parts, and each next one i steps on (i * step_high is
+// exact), so a sample costs three additions; about an ulp of the span's width further from
+// exact than anchored_position.
+void positions_from(vec2 anchor, bool odd_frame, uint first, out REAL x[BLOCK]) {
   if (LATTICE != 0) {
-    for (int i = 0; i < BLOCK; ++i) x[i] = anchored_position(first + uint(i));
+    for (int i = 0; i < BLOCK; ++i) x[i] = position_from(anchor, odd_frame, first + uint(i));
+    return;
+  }
+  const REAL k = REAL(int(first - anchor_sample));
+  precise REAL near = k * step_high + anchor.x;
+  precise REAL rest = k * step_low + anchor.y;
+  for (int i = 0; i < BLOCK; ++i) {
+    precise REAL u = (near + REAL(i) * step_high) + (rest + REAL(i) * step_low);
+    x[i] = u;
+  }
+}
+// vec4 blocks: the anchor in the _next cache's frame (from l_{j+1}: span j's width and
+// remainder on) and that frame's parity, set by next_frame_anchor() where the caches or the
+// anchor change. In span j's frame a sample of span j + 1 would carry the rounding of span j's
+// scale, which can be most of a far narrower span j + 1's digits.
+vec2 next_anchor = vec2(0.0);
+bool next_frame_odd = false;
+void next_frame_anchor() {
+  const vec2 width = vec2(span_width, left_remainder);
+  next_anchor = pair_sum(vec2(anchor_position, anchor_low), -width);
+  if (LATTICE != 0) next_frame_odd = frame_odd != odd_multiple(width);
+}
+// The BLOCK samples from `first` in the span cache's frame (x) and in the _next cache's
+// (x_next). The second shares the first's low parts: its own differ from them by a constant of
+// the block, added to its first sample's hi part, which is small for the samples that lie in
+// span j + 1 (where x_next is read).
+void block_positions(CurveRecord curve, uint first, out REAL x[BLOCK], out REAL x_next[BLOCK]) {
+  if (LATTICE != 0) {
+    positions_from(vec2(anchor_position, anchor_low), frame_odd, first, x);
+    positions_from(next_anchor, next_frame_odd, first, x_next);
     return;
   }
   const REAL k = REAL(int(first - anchor_sample));
   precise REAL near = k * step_high + anchor_position;
   precise REAL rest = k * step_low + anchor_low;
+  precise REAL near_next = k * step_high + next_anchor.x;
+  precise REAL rest_next = k * step_low + next_anchor.y;
+  precise REAL start_next = near_next + (rest_next - rest);
   for (int i = 0; i < BLOCK; ++i) {
-    precise REAL u = (near + REAL(i) * step_high) + (rest + REAL(i) * step_low);
+    precise REAL low = rest + REAL(i) * step_low;
+    precise REAL u = (near + REAL(i) * step_high) + low;
+    precise REAL u_next = (start_next + REAL(i) * step_high) + low;
     x[i] = u;
+    x_next[i] = u_next;
   }
 }
 

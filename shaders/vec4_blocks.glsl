@@ -34,20 +34,14 @@ void copy_next_to_cache() {
 #endif
 }
 
-// Where the _next cache's span begins and ends, and a position in the span cache's frame as
-// one in the _next cache's (next true): float64's frame is t for both; float32's starts at l_j
-// for the span cache and at l_{j+1} for the _next one.
+// Where the _next cache's span begins and ends in the span cache's frame: float64's frame is t
+// for both; float32's starts at l_j for the span cache.
 #ifdef BSPLINE_FLOAT64
 REAL next_begin(int n) { return lambda_next[cached_half(n) - 1]; }
 REAL next_end(int n) { return lambda_next[cached_half(n)]; }
-REAL in_frame(REAL x, bool next) { return x; }
 #else
 REAL next_begin(int n) { return span_width; }
 REAL next_end(int n) { return span_reach; }
-REAL in_frame(REAL x, bool next) {
-  precise REAL moved = x - span_width;
-  return next ? moved : x;
-}
 #endif
 
 // With both caches holding the same span, the _next cache becomes span `j_next` (the one after):
@@ -82,13 +76,14 @@ void step_next_cache(CurveRecord curve, uint j_next, int n) {
 void evaluate_block(CurveRecord curve, uint first, int n, uint j, uint last_span) {
   REAL v[BLOCK];
   REAL positions_of_block[BLOCK];
-  block_positions(curve, first, positions_of_block);
+  REAL in_next_frame[BLOCK];
+  block_positions(curve, first, positions_of_block, in_next_frame);
   for (int i = 0; i < BLOCK; ++i) {
     const REAL x = positions_of_block[i];
     bool next = x >= next_begin(n);  // past l_{j+1}
     REAL N[BASIS];
     REAL T[BASIS];
-    basis_functions(in_frame(x, next), n, next, N, T);
+    basis_functions(next ? in_next_frame[i] : x, n, next, N, T);
     precise REAL sum = REAL(0);
     for (int r = 0; r <= MAX_DEGREE; ++r) {
       if (r <= n) sum += cached_coefficient(next, r) * N[r];
@@ -122,6 +117,7 @@ uint evaluate_blocks(uint first_sample, uint w) {
   if (j < last_span) {  // _next: span j + 1
     copy_cache_to_next();
     step_next_cache(curve, j + 1u, n);
+    next_frame_anchor();
   }
   bool unplaced;
   REAL x_last = span_position(curve, team + w * window + window - 1u, j, last_span, outside, unplaced);
@@ -146,6 +142,7 @@ uint evaluate_blocks(uint first_sample, uint w) {
     ++j;  // the span cache takes _next's span, and _next the one after
     copy_next_to_cache();
     step_next_cache(curve, j + 1u, n);
+    next_frame_anchor();
     x_start = block_position(curve, team + w * window);
     x_last = span_position(curve, team + w * window + window - 1u, j, last_span, outside, unplaced);
     if (unplaced || !(x_start <= x_last && x_last < next_end(n))) return w;

@@ -1,11 +1,13 @@
-// float32 grids at the double t. Where doubles are sparse at t (|t| = 1e9, where they lie
-// 1.2e-7 apart, beside intervals of 2e-2 and 2e-5), the CPU's grid point t = i * step + a
+// float32 grids: at the double t, and each sample placed in its own span's frame. Where doubles are sparse at t (|t| =
+// 1e9, where they lie 1.2e-7 apart, beside intervals of 2e-2 and 2e-5), the CPU's grid point t = i * step + a
 // (numpy.linspace's rule) is rounded to double's spacing, up to 6e-8 from the exact
 // a + i * step. The float32 shader rounds its grid samples the same way, ties to even: with a
 // dyadic step finer than that spacing every other sample is a tie. Judged against the CPU's
 // float64 at the same t, relative to max |f^(k)| over the samples, through each path a float32
 // grid takes: streamed in vec4 blocks (d = 1, dense) and one sample at a time (d = 2, sparse,
-// past both ends), into a device buffer, and in a batch beside an ordinary curve.
+// past both ends), into a device buffer, and in a batch beside an ordinary curve. And vec4
+// blocks, whose windows may hold samples of two spans, keep a narrow span's digits after a
+// span hundreds of times wider.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,6 +22,7 @@
 #include "bspline/vulkan/evaluator.hpp"
 #include "bspline/vulkan/testing.hpp"
 #include "helpers.hpp"
+#include "oracles.hpp"
 #include "vulkan_fixture.hpp"
 
 using namespace bspline;
@@ -126,4 +129,29 @@ TEST_F(Vulkan, Float32BatchGridsLieAtTheDoubleT) {
     }
   }
   std::printf("[ measured ] float32 batch grids against the CPU's float64 at the double t: worst %.3g\n", worst);
+}
+
+// Spans of 1e-3 with one of 4e-6 among them every 20 (random values: steep in the narrow ones),
+// a grid dense enough for windows that end in a narrow span (vec4 blocks): a sample of a narrow span that shares a
+// window with the wide span before it is placed from l_{j+1}, not at the wide span's scale (which leaves about 2^-24 of
+// 1e-3, 1e-5 of the narrow span).
+TEST_F(Vulkan, Float32BlocksKeepANarrowSpansDigits) {
+  std::vector<double> t = {28.8};
+  for (int i = 1; i <= 200; ++i) t.push_back(t.back() + (i % 20 == 7 ? 4e-6 : 1e-3));
+  const std::vector<double> p = oracle::random_values(t.size(), 31);
+  double worst = 0;
+  for (int degree : {1, 3}) {
+    const Spline s = interpolate({t, p, 1}, degree, Boundary::natural());
+    Evaluator evaluator(*context_, s, Precision::f32);
+    const std::size_t count = 2'000'001;  // 40 samples in a narrow span, a window in 3
+    for (int order = 0; order < degree; ++order) {
+      const double a = s.domain_begin(), b = s.domain_end();
+      const double error = grid_error(s, count, a, b, order, streamed(evaluator, count, a, b, order));
+      EXPECT_TRUE(bspline::vulkan::testing::last_job_took_vec4_blocks(evaluator));
+      EXPECT_LE(error, 2e-6) << "degree " << degree << " order " << order;
+      worst = std::max(worst, error);
+    }
+  }
+  std::printf("[ measured ] float32 vec4 blocks over spans 250 times narrower than their neighbours: worst %.3g\n",
+              worst);
 }
