@@ -49,8 +49,8 @@ layout(constant_id = BSPLINE_SPEC_WALK) const int WALK = 1;
 layout(constant_id = BSPLINE_SPEC_WIDE_INDEX) const int WIDE_INDEX = 1;
 // 0 where no curve is periodic: the seam's comparison (t_m takes t_0's value) is left out.
 layout(constant_id = BSPLINE_SPEC_ANY_PERIODIC) const int ANY_PERIODIC = 1;
-// float32: 1 where a curve's grid is rounded to the doubles' spacing at its t (the record's
-// lattice flags, shaders/interface.h); 0 leaves the rounding out.
+// float32: 1 where a curve's grid takes the CPU's double t (the record's lattice flags,
+// shaders/double_grid.glsl); 0 leaves that out.
 layout(constant_id = BSPLINE_SPEC_LATTICE) const int LATTICE = 0;
 // Where DIMENSION is 2, 3 or 4 and each sample's values (and tangents) start at a multiple of
 // it: the values per element of the output's vector view that stores a sample's values as one
@@ -87,6 +87,7 @@ const int BLOCK = 4;
 
 #ifndef BSPLINE_FLOAT64
 #include "pairs.glsl"
+#include "double_grid.glsl"
 #endif
 #include "span_cache.glsl"
 #include "position.glsl"

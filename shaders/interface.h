@@ -84,10 +84,11 @@
 // many after them for t_m (evaluate.comp's near_an_end).
 
 // A record's flags: BSPLINE_FLAG_PERIODIC, a periodic spline (t_m takes the value at t_0). float32
-// grids whose t lie where doubles are sparse (host/src/curve_job.cpp's grid_lattice) are rounded
-// to the doubles' spacing q there, as the CPU's t is (shaders/position.glsl's on_lattice): bits
-// BSPLINE_LATTICE_SHIFT.. hold q's biased float exponent (0: no rounding), and
-// BSPLINE_FLAG_ORIGIN_ODD says that t_0 is an odd multiple of q.
+// grids whose t lie where doubles are sparse (host/src/curve_job.cpp's grid_lattice) compute
+// each t as the CPU does (shaders/double_grid.glsl), their range_a and step then the 64 bits
+// of the doubles a - t_0 and step: bits BSPLINE_LATTICE_SHIFT.. hold the float exponent (biased)
+// of double's spacing q at those t (0: not such a grid), and BSPLINE_FLAG_ORIGIN_ODD says that
+// t_0 / q is odd.
 #define BSPLINE_FLAG_PERIODIC 1
 #define BSPLINE_FLAG_ORIGIN_ODD 2
 #define BSPLINE_LATTICE_SHIFT 8

@@ -122,6 +122,8 @@ vec2 exact_position(CurveRecord curve, uint g, out bool outside, out bool moved)
     x = positions[g];
   } else if (is_last(curve, local)) {
     x = curve.range_b;
+  } else if (LATTICE != 0 && double_grid) {
+    x = grid_point(g);
   } else {
     x = pair_sum(curve.range_a, pair_multiple(curve.step, local));
   }
@@ -162,52 +164,19 @@ REAL anchor_low = REAL(0);
 REAL step_high = REAL(0);
 REAL step_low = REAL(0);
 
-// LATTICE: a grid's samples at the double t. Where doubles are sparse at the curve's t (more
-// than 2^-27 of its narrowest interval apart: host/src/curve_job.cpp), the CPU's
-// t = i * step + a, rounded to the doubles' spacing q, lies up to q / 2 from the grid's exact
-// point, which float resolves inside an interval. So each sample's position in the frame is
-// rounded to a multiple of q (the frame's origin l_j is one: the host takes the curve's t in
-// one binade), ties to an even multiple in t, as double's rounding. The anchor stays exact.
-REAL lattice = REAL(0);  // q, a power of 2 (0: the curve is not rounded)
-REAL lattice_inverse = REAL(0);
-bool origin_odd = false;  // whether t_0 / q is odd
-bool frame_odd = false;   // whether l_j / q is odd for the frame of the anchor
+// LATTICE (shaders/double_grid.glsl): every grid sample at the CPU's double t, each placed in
+// its frame from its own exact t - t_0 and the frame's origin l_j - t_0 (frame_knot, which
+// follows the anchor's frame), not from the anchor.
+vec2 frame_knot = vec2(0.0);
 
-// Whether the pair p, a multiple of q in both parts, is an odd multiple of q.
-bool odd_multiple(vec2 p) {
-  const vec2 k = p * lattice_inverse;
-  const vec2 parity = k - 2.0 * floor(k * 0.5);  // 0 or 1 each
-  return parity.x != parity.y;
-}
-
-// The position near + rest in a frame (u = t - l_j, near and rest carrying it to about 48
-// bits; odd_frame: l_j / q is odd), rounded to a multiple of q as double's rounding rounds t.
-REAL on_lattice(REAL near, REAL rest, bool odd_frame) {
-  precise REAL u = near + rest;
-  if (LATTICE == 0) return u;
-  precise REAL scaled = near * lattice_inverse;
-  const REAL whole = roundEven(scaled);
-  precise REAL fraction = (scaled - whole) + rest * lattice_inverse;
-  REAL nearest = roundEven(fraction);  // -1, 0 or 1
-  const bool tie = abs(fraction - nearest) == 0.5;
-  if (tie && (mod(whole + nearest, 2.0) != 0.0) != odd_frame) nearest = 2.0 * fraction - nearest;
-  precise REAL rounded = (whole + nearest) * lattice;
-  return lattice == REAL(0) ? u : rounded;
-}
-
-// Splits `curve`'s step for span_position, and reads its lattice (once per curve an invocation
-// takes).
+// Splits `curve`'s step for span_position, or reads its double grid (once per curve an
+// invocation takes).
 void split_step(CurveRecord curve) {
+  if (LATTICE != 0) read_double_grid(curve);
   const int bits = findMSB(LANES * RUN - 1) + 1;  // of the largest index difference
   step_high = uintBitsToFloat(floatBitsToUint(curve.step.x) & (0xffffffffu << uint(bits)));
   precise REAL rest = curve.step.x - step_high;
   step_low = rest + curve.step.y;
-  if (LATTICE != 0) {
-    const uint biased = (curve.flags >> BSPLINE_LATTICE_SHIFT) & 0xffu;  // q's float exponent
-    lattice = biased == 0u ? REAL(0) : uintBitsToFloat(biased << 23);
-    lattice_inverse = biased == 0u ? REAL(0) : uintBitsToFloat((254u - biased) << 23);
-    origin_odd = (curve.flags & BSPLINE_FLAG_ORIGIN_ODD) != 0u;
-  }
 }
 
 // Sample g, at the pair u in the cached span's frame, becomes the anchor (grids only; none where
@@ -226,9 +195,8 @@ REAL place_in_span(CurveRecord curve, uint g, uint j, vec2 t, bool moved) {
   const vec2 knot = knot_pair(curve.knot_base + j);
   const vec2 u = pair_sum(t, -knot);
   set_anchor(g, u, moved);
-  if (LATTICE == 0 || EXPLICIT != 0) return u.x;
-  frame_odd = origin_odd != odd_multiple(knot);
-  return on_lattice(u.x, u.y, frame_odd);
+  if (LATTICE != 0) frame_knot = knot;
+  return u.x;
 }
 
 // The cache leaves its span for the next: the anchor's position moves into the new frame, less
@@ -237,26 +205,22 @@ void follow_frame(REAL remainder) {
   const vec2 moved = pair_sum(vec2(anchor_position, anchor_low), -vec2(span_width, remainder));
   anchor_position = moved.x;
   anchor_low = moved.y;
-  if (LATTICE != 0) frame_odd = frame_odd != odd_multiple(vec2(span_width, remainder));
+  if (LATTICE != 0) frame_knot = pair_sum(frame_knot, vec2(span_width, remainder));
 }
 
-// Sample g's position in the frame where the anchor lies at the pair `anchor` (of parity
-// odd_frame under LATTICE): k * step_high is exact, its sum with the anchor's hi rounds once to
-// the (small) result, and the rest adds the low parts.
-REAL position_from(vec2 anchor, bool odd_frame, uint g) {
+// Sample g's position in the frame where the anchor lies at the pair `anchor`: k * step_high is
+// exact, its sum with the anchor's hi rounds once to the (small) result, and the rest adds the
+// low parts. LATTICE: from g's double t and the frame's origin `frame` (l_j - t_0).
+REAL position_from(vec2 anchor, vec2 frame, uint g) {
+  if (LATTICE != 0 && double_grid) return pair_sum(grid_point(g), -frame).x;
   const REAL k = REAL(int(g - anchor_sample));
-  if (LATTICE != 0) {  // the sum's rounding error kept, for the rounding to q
-    const vec2 near = two_sum(k * step_high, anchor.x);
-    precise REAL rest = (k * step_low + anchor.y) + near.y;
-    return on_lattice(near.x, rest, odd_frame);
-  }
   precise REAL near = k * step_high + anchor.x;
   precise REAL rest = k * step_low + anchor.y;
   precise REAL u = near + rest;
   return u;
 }
 // Sample g's position in the cached span's frame from the anchor.
-REAL anchored_position(uint g) { return position_from(vec2(anchor_position, anchor_low), frame_odd, g); }
+REAL anchored_position(uint g) { return position_from(vec2(anchor_position, anchor_low), frame_knot, g); }
 
 // Sample g's position in span j's frame from the anchor: a few float operations, all a sample
 // costs. `unplaced` where that does not hold (the sample leaves the cached spans, is the grid's
@@ -279,9 +243,9 @@ REAL block_position(CurveRecord curve, uint g) { return anchored_position(g); }
 // at `anchor`: the first one's hi and lo parts, and each next one i steps on (i * step_high is
 // exact), so a sample costs three additions; about an ulp of the span's width further from
 // exact than anchored_position.
-void positions_from(vec2 anchor, bool odd_frame, uint first, out REAL x[BLOCK]) {
-  if (LATTICE != 0) {
-    for (int i = 0; i < BLOCK; ++i) x[i] = position_from(anchor, odd_frame, first + uint(i));
+void positions_from(vec2 anchor, vec2 frame, uint first, out REAL x[BLOCK]) {
+  if (LATTICE != 0 && double_grid) {
+    for (int i = 0; i < BLOCK; ++i) x[i] = position_from(anchor, frame, first + uint(i));
     return;
   }
   const REAL k = REAL(int(first - anchor_sample));
@@ -293,24 +257,24 @@ void positions_from(vec2 anchor, bool odd_frame, uint first, out REAL x[BLOCK]) 
   }
 }
 // vec4 blocks: the anchor in the _next cache's frame (from l_{j+1}: span j's width and
-// remainder on) and that frame's parity, set by next_frame_anchor() where the caches or the
+// remainder on) and that frame's origin, set by next_frame_anchor() where the caches or the
 // anchor change. In span j's frame a sample of span j + 1 would carry the rounding of span j's
 // scale, which can be most of a far narrower span j + 1's digits.
 vec2 next_anchor = vec2(0.0);
-bool next_frame_odd = false;
+vec2 next_frame_knot = vec2(0.0);
 void next_frame_anchor() {
   const vec2 width = vec2(span_width, left_remainder);
   next_anchor = pair_sum(vec2(anchor_position, anchor_low), -width);
-  if (LATTICE != 0) next_frame_odd = frame_odd != odd_multiple(width);
+  if (LATTICE != 0) next_frame_knot = pair_sum(frame_knot, width);
 }
 // The BLOCK samples from `first` in the span cache's frame (x) and in the _next cache's
 // (x_next). The second shares the first's low parts: its own differ from them by a constant of
 // the block, added to its first sample's hi part, which is small for the samples that lie in
 // span j + 1 (where x_next is read).
 void block_positions(CurveRecord curve, uint first, out REAL x[BLOCK], out REAL x_next[BLOCK]) {
-  if (LATTICE != 0) {
-    positions_from(vec2(anchor_position, anchor_low), frame_odd, first, x);
-    positions_from(next_anchor, next_frame_odd, first, x_next);
+  if (LATTICE != 0 && double_grid) {
+    positions_from(vec2(anchor_position, anchor_low), frame_knot, first, x);
+    positions_from(next_anchor, next_frame_knot, first, x_next);
     return;
   }
   const REAL k = REAL(int(first - anchor_sample));

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <vector>
 
 #include "bspline/grid.hpp"
@@ -106,6 +107,32 @@ TEST_F(Vulkan, Float32GridsLieAtTheDoubleT) {
     }
   }
   std::printf("[ measured ] float32 grids at |t| = 1e9 against the CPU's float64 at the double t: worst %.3g\n", worst);
+}
+
+// Where doubles lie 1e-3 apart (|t| = 5.6e12) beside random intervals of about 0.12 and random
+// values (steep: a step of q moves a value by 1e-3 of its range), a grid over the domain's
+// doubles puts many samples exactly halfway between two doubles (an even number of steps):
+// only double's rounding of i * step decides those, and float32 follows it.
+TEST_F(Vulkan, Float32GridsTakeDoublesRoundingAtTies) {
+  std::vector<double> t = {-5639263742037.4648};
+  std::mt19937_64 random(5);
+  std::uniform_real_distribution<double> width(0.02, 0.22);
+  for (int i = 0; i < 138; ++i) t.push_back(t.back() + width(random));
+  const std::vector<double> p = oracle::random_values(t.size(), 37);
+  double worst = 0;
+  for (int degree : {1, 3}) {
+    const Spline s = interpolate({t, p, 1}, degree, Boundary::natural());
+    Evaluator evaluator(*context_, s, Precision::f32);
+    for (std::size_t count : {std::size_t{26945}, std::size_t{1001}}) {
+      const double a = s.domain_begin(), b = s.domain_end();
+      for (int order = 0; order < degree; ++order) {
+        const double error = grid_error(s, count, a, b, order, streamed(evaluator, count, a, b, order));
+        EXPECT_LE(error, 2e-6) << "degree " << degree << " count " << count << " order " << order;
+        worst = std::max(worst, error);
+      }
+    }
+  }
+  std::printf("[ measured ] float32 grids at |t| = 5.6e12 (doubles 1e-3 apart): worst %.3g\n", worst);
 }
 
 // A batch rounds the curve whose t needs it and leaves its neighbour (an ordinary domain) as it

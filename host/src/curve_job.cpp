@@ -1,6 +1,7 @@
 #include "curve_job.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -157,12 +158,14 @@ void check_float32(const DeviceCurve& curve, const SampleRequest& request, int o
 // are so sparse at the samples' t that rounding a grid point to double (as the CPU's
 // t = i * step + a does) moves it by more than 2^-28 of the narrowest knot interval, a
 // difference float's resolution inside the interval would show; 0 elsewhere, where the grid's
-// points are placed exactly, within float's resolution of the double t. The shader rounds to
-// one spacing q, so it takes the job's t and the domain in one binade [2^E, 2^(E+1)) (every
-// knot there is a multiple of q), and q in float's normal range; where they cross a power of
-// two or 0, the grid's points stay exact (at most q / 2 from the double t).
+// points are placed from an anchor, within float's resolution of the double t. The shader then
+// computes each t as the CPU does (shaders/double_grid.glsl), which takes the job's t and the
+// domain in one binade [2^E, 2^(E+1)) (a, b and every knot there are multiples of q = 2^(E-52)),
+// q in float's normal range, sample indices below 2^32 and the grid's and the domain's
+// distances from t_0 below 2^47 q (so that their pairs are exact); elsewhere the grid's points
+// stay as they are (at most q / 2 from the double t).
 std::uint32_t grid_lattice(const DeviceCurve& curve, const SampleRequest& request) {
-  if (request.positions || request.count < 2) return 0;
+  if (request.positions || request.count < 2 || request.count > 0xffffffffu) return 0;
   const double lowest = std::min({request.a, request.b, curve.domain.begin});
   const double highest = std::max({request.a, request.b, curve.domain.end});
   if (!(lowest > 0 || highest < 0)) return 0;  // 0 in between
@@ -170,10 +173,18 @@ std::uint32_t grid_lattice(const DeviceCurve& curve, const SampleRequest& reques
   const double farthest = std::max(std::abs(lowest), std::abs(highest));
   const int exponent = std::ilogb(farthest) - std::numeric_limits<double>::digits + 1;  // of q
   if (std::ilogb(nearest) != std::ilogb(farthest) || exponent < -126 || exponent > 126) return 0;
-  if (!(std::ldexp(1.0, exponent) > 0x1p-27 * curve.narrowest)) return 0;
+  const double q = std::ldexp(1.0, exponent);
+  if (!(q > 0x1p-27 * curve.narrowest) || !((highest - lowest) / q < 0x1p47)) return 0;
   // t_0 / q is an integer below 2^53, exactly.
   const bool odd = std::fmod(std::ldexp(curve.domain.begin, -exponent), 2.0) != 0.0;
   return static_cast<std::uint32_t>(exponent + 127) << BSPLINE_LATTICE_SHIFT | (odd ? BSPLINE_FLAG_ORIGIN_ODD : 0u);
+}
+
+// A double's 64 bits in a pair's place (low word first), for double_grid.glsl.
+FloatPair bits_of(double x) {
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  return {std::bit_cast<float>(static_cast<std::uint32_t>(bits)),
+          std::bit_cast<float>(static_cast<std::uint32_t>(bits >> 32))};
 }
 
 }  // namespace
@@ -216,6 +227,13 @@ CurveRecord<Real> record_of(const CurveJob& job, std::size_t first) {
     r.step = job.step;
     r.domain_a = curve.domain.begin;
     r.domain_b = curve.domain.end;
+  } else if (job.lattice != 0) {  // the CPU's grid, computed exactly from its doubles
+    const double origin = curve.domain.begin;
+    r.range_a = bits_of(job.range_a - origin);
+    r.range_b = pair_of(job.range_b - origin);
+    r.step = bits_of(job.step);
+    r.domain_a = pair_of(0.0);
+    r.domain_b = pair_of(curve.domain.end - origin);
   } else {  // relative to t_0, the grid from the dispatch's first sample on
     const double origin = curve.domain.begin;
     r.range_a = pair_of(job.range_a - origin + static_cast<double>(first) * job.step);
