@@ -208,19 +208,17 @@ void follow_frame(REAL remainder) {
   if (LATTICE != 0) frame_knot = pair_sum(frame_knot, vec2(span_width, remainder));
 }
 
-// Sample g's position in the frame where the anchor lies at the pair `anchor`: k * step_high is
-// exact, its sum with the anchor's hi rounds once to the (small) result, and the rest adds the
-// low parts. LATTICE: from g's double t and the frame's origin `frame` (l_j - t_0).
-REAL position_from(vec2 anchor, vec2 frame, uint g) {
-  if (LATTICE != 0 && double_grid) return pair_sum(grid_point(g), -frame).x;
+// Sample g's position in the cached span's frame from the anchor: k * step_high is exact, its sum
+// with the anchor's hi rounds once to the (small) result, and the rest adds the low parts.
+// LATTICE: from g's double t and the frame's origin.
+REAL anchored_position(uint g) {
+  if (LATTICE != 0 && double_grid) return pair_sum(grid_point(g), -frame_knot).x;
   const REAL k = REAL(int(g - anchor_sample));
-  precise REAL near = k * step_high + anchor.x;
-  precise REAL rest = k * step_low + anchor.y;
+  precise REAL near = k * step_high + anchor_position;
+  precise REAL rest = k * step_low + anchor_low;
   precise REAL u = near + rest;
   return u;
 }
-// Sample g's position in the cached span's frame from the anchor.
-REAL anchored_position(uint g) { return position_from(vec2(anchor_position, anchor_low), frame_knot, g); }
 
 // Sample g's position in span j's frame from the anchor: a few float operations, all a sample
 // costs. `unplaced` where that does not hold (the sample leaves the cached spans, is the grid's
@@ -239,23 +237,6 @@ REAL span_position(CurveRecord curve, uint g, uint j, uint last_span, out bool o
 // The same where the caller knows it lies in the cached spans (vec4 blocks: a uniform grid
 // inside the domain, its windows' ends checked).
 REAL block_position(CurveRecord curve, uint g) { return anchored_position(g); }
-// The BLOCK consecutive samples from `first` the same way, in the frame where the anchor lies
-// at `anchor`: the first one's hi and lo parts, and each next one i steps on (i * step_high is
-// exact), so a sample costs three additions; about an ulp of the span's width further from
-// exact than anchored_position.
-void positions_from(vec2 anchor, vec2 frame, uint first, out REAL x[BLOCK]) {
-  if (LATTICE != 0 && double_grid) {
-    for (int i = 0; i < BLOCK; ++i) x[i] = position_from(anchor, frame, first + uint(i));
-    return;
-  }
-  const REAL k = REAL(int(first - anchor_sample));
-  precise REAL near = k * step_high + anchor.x;
-  precise REAL rest = k * step_low + anchor.y;
-  for (int i = 0; i < BLOCK; ++i) {
-    precise REAL u = (near + REAL(i) * step_high) + (rest + REAL(i) * step_low);
-    x[i] = u;
-  }
-}
 // vec4 blocks: the anchor in the _next cache's frame (from l_{j+1}: span j's width and
 // remainder on) and that frame's origin, set by next_frame_anchor() where the caches or the
 // anchor change. In span j's frame a sample of span j + 1 would carry the rounding of span j's
@@ -267,14 +248,19 @@ void next_frame_anchor() {
   next_anchor = pair_sum(vec2(anchor_position, anchor_low), -width);
   if (LATTICE != 0) next_frame_knot = pair_sum(frame_knot, width);
 }
-// The BLOCK samples from `first` in the span cache's frame (x) and in the _next cache's
-// (x_next). The second shares the first's low parts: its own differ from them by a constant of
-// the block, added to its first sample's hi part, which is small for the samples that lie in
-// span j + 1 (where x_next is read).
+// The BLOCK consecutive samples from `first` the same way, in the span cache's frame (x) and in
+// the _next cache's (x_next): the first one's hi and lo parts, and each next one i steps on
+// (i * step_high is exact), so a sample costs three additions (x_next two more); about an ulp of
+// the span's width further from exact than anchored_position. x_next shares x's low parts: its
+// own differ from them by a constant of the block, added to its first sample's hi part, which is
+// small for the samples that lie in span j + 1 (where x_next is read).
 void block_positions(CurveRecord curve, uint first, out REAL x[BLOCK], out REAL x_next[BLOCK]) {
   if (LATTICE != 0 && double_grid) {
-    positions_from(vec2(anchor_position, anchor_low), frame_knot, first, x);
-    positions_from(next_anchor, next_frame_knot, first, x_next);
+    for (int i = 0; i < BLOCK; ++i) {
+      const vec2 t = grid_point(first + uint(i));
+      x[i] = pair_sum(t, -frame_knot).x;
+      x_next[i] = pair_sum(t, -next_frame_knot).x;
+    }
     return;
   }
   const REAL k = REAL(int(first - anchor_sample));
