@@ -6,12 +6,13 @@ find_path(VOLK_SOURCE_DIR volk.c REQUIRED)   # Debian's libvulkan-volk-dev ships
 include(${PROJECT_SOURCE_DIR}/cmake/SpirvHeader.cmake)
 
 # Shaders -> SPIR-V headers in the build folder; one source per shader, precision by a define,
-# evaluate.comp's vec4 blocks (evaluate_blocks_*) by another, and its packed vec3 stores
-# (evaluate_scalar_*, for devices with scalarBlockLayout) by a third.
+# evaluate.comp's vec4 blocks (evaluate_blocks_*) by another, its packed vec3 stores
+# (evaluate_scalar_*, for devices with scalarBlockLayout) by a third, and float32's grids at the
+# double t (evaluate_grid_f32) by a fourth.
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${generated})
 set(shader_headers "")
-foreach(variant evaluate evaluate_blocks evaluate_scalar write_only)
+foreach(variant evaluate evaluate_blocks evaluate_scalar evaluate_grid write_only)
   set(shader ${variant})
   set(variant_defines "")
   if(variant STREQUAL "evaluate_blocks")
@@ -20,8 +21,15 @@ foreach(variant evaluate evaluate_blocks evaluate_scalar write_only)
   elseif(variant STREQUAL "evaluate_scalar")
     set(shader evaluate)
     set(variant_defines BSPLINE_SCALAR_STORES)
+  elseif(variant STREQUAL "evaluate_grid")
+    set(shader evaluate)
+    set(variant_defines BSPLINE_DOUBLE_GRID)
   endif()
-  foreach(precision f32 f64)
+  set(precisions f32 f64)
+  if(variant STREQUAL "evaluate_grid")
+    set(precisions f32)  # float64 computes the grid as the CPU does anyway
+  endif()
+  foreach(precision ${precisions})
     set(defines ${variant_defines})
     if(precision STREQUAL "f64")
       list(APPEND defines BSPLINE_FLOAT64)

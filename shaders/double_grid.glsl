@@ -7,9 +7,16 @@
 // product is formed exactly (85 bits, from 32-bit words) and rounded to 53 bits, then a + p to
 // a multiple of q (a is one, and the host takes every t in one binade), ties to even in t.
 // The record then holds a - t_0 and the step as the 64 bits of their doubles. Included by
-// evaluate.comp in its float32 build, after pairs.glsl.
+// evaluate.comp in its float32 build, after pairs.glsl; without BSPLINE_DOUBLE_GRID (every
+// module but evaluate_grid_f32) only the names position.glsl reads, which it leaves unused.
 #ifndef BSPLINE_DOUBLE_GRID_GLSL
 #define BSPLINE_DOUBLE_GRID_GLSL
+
+#ifndef BSPLINE_DOUBLE_GRID
+const bool double_grid = false;
+void read_double_grid(CurveRecord curve) {}
+vec2 grid_point(uint g) { return vec2(0.0); }
+#else
 
 // 64-bit unsigned integers as uvec2 (low word, high word).
 uvec2 add64(uvec2 a, uvec2 b) {
@@ -139,5 +146,7 @@ vec2 grid_point(uint g) {
   const uint i = job.first_lo + (g - grid_sample_start);
   return i == grid_last ? grid_end : double_grid_point(i);
 }
+
+#endif  // BSPLINE_DOUBLE_GRID
 
 #endif

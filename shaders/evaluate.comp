@@ -49,9 +49,6 @@ layout(constant_id = BSPLINE_SPEC_WALK) const int WALK = 1;
 layout(constant_id = BSPLINE_SPEC_WIDE_INDEX) const int WIDE_INDEX = 1;
 // 0 where no curve is periodic: the seam's comparison (t_m takes t_0's value) is left out.
 layout(constant_id = BSPLINE_SPEC_ANY_PERIODIC) const int ANY_PERIODIC = 1;
-// float32: 1 where a curve's grid takes the CPU's double t (the record's lattice flags,
-// shaders/double_grid.glsl); 0 leaves that out.
-layout(constant_id = BSPLINE_SPEC_LATTICE) const int LATTICE = 0;
 // Where DIMENSION is 2, 3 or 4 and each sample's values (and tangents) start at a multiple of
 // it: the values per element of the output's vector view that stores a sample's values as one
 // vector (lavapipe stores a vector's components in one pass over the lanes, not one pass each):
@@ -82,6 +79,15 @@ const bool TAYLOR_ENDS = true;
 const int VEC4_BLOCKS = 1;
 #else
 const int VEC4_BLOCKS = 0;
+#endif
+// LATTICE (the module built with BSPLINE_DOUBLE_GRID, float32): the curves whose record has
+// lattice flags take each grid sample's t as the CPU computes it (shaders/double_grid.glsl). A
+// define, as VEC4_BLOCKS: lavapipe spends about 35 ms of each pipeline's creation on that code
+// even where a constant leaves it out.
+#ifdef BSPLINE_DOUBLE_GRID
+const int LATTICE = 1;
+#else
+const int LATTICE = 0;
 #endif
 const int BLOCK = 4;
 

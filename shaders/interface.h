@@ -21,8 +21,7 @@
 #define BSPLINE_SPEC_WIDE_INDEX 13
 #define BSPLINE_SPEC_ANY_PERIODIC 14
 #define BSPLINE_SPEC_VECTOR_STORE 15
-#define BSPLINE_SPEC_LATTICE 16
-#define BSPLINE_SPEC_COUNT 17
+#define BSPLINE_SPEC_COUNT 16
 
 // Extrapolation modes, the values of bspline::Extrapolation (error is checked on the host).
 #define BSPLINE_MODE_EXTEND 0
@@ -85,7 +84,8 @@
 
 // A record's flags: BSPLINE_FLAG_PERIODIC, a periodic spline (t_m takes the value at t_0). float32
 // grids whose t lie where doubles are sparse (host/src/curve_job.cpp's grid_lattice) compute
-// each t as the CPU does (shaders/double_grid.glsl), their range_a and step then the 64 bits
+// each t as the CPU does (the module built with BSPLINE_DOUBLE_GRID, shaders/double_grid.glsl),
+// their range_a and step then the 64 bits
 // of the doubles a - t_0 and step: bits BSPLINE_LATTICE_SHIFT.. hold the float exponent (biased)
 // of double's spacing q at those t (0: not such a grid), and BSPLINE_FLAG_ORIGIN_ODD says that
 // t_0 / q is odd.

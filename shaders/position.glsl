@@ -237,16 +237,13 @@ REAL span_position(CurveRecord curve, uint g, uint j, uint last_span, out bool o
 // The same where the caller knows it lies in the cached spans (vec4 blocks: a uniform grid
 // inside the domain, its windows' ends checked).
 REAL block_position(CurveRecord curve, uint g) { return anchored_position(g); }
-// vec4 blocks: the anchor in the _next cache's frame (from l_{j+1}: span j's width and
-// remainder on) and that frame's origin, set by next_frame_anchor() where the caches or the
-// anchor change. In span j's frame a sample of span j + 1 would carry the rounding of span j's
+// vec4 blocks (never LATTICE's: its module has none): the anchor in the _next cache's frame
+// (from l_{j+1}: span j's width and remainder on), set by next_frame_anchor() where the caches
+// or the anchor change. In span j's frame a sample of span j + 1 would carry the rounding of span j's
 // scale, which can be most of a far narrower span j + 1's digits.
 vec2 next_anchor = vec2(0.0);
-vec2 next_frame_knot = vec2(0.0);
 void next_frame_anchor() {
-  const vec2 width = vec2(span_width, left_remainder);
-  next_anchor = pair_sum(vec2(anchor_position, anchor_low), -width);
-  if (LATTICE != 0) next_frame_knot = pair_sum(frame_knot, width);
+  next_anchor = pair_sum(vec2(anchor_position, anchor_low), -vec2(span_width, left_remainder));
 }
 // The BLOCK consecutive samples from `first` the same way, in the span cache's frame (x) and in
 // the _next cache's (x_next): the first one's hi and lo parts, and each next one i steps on
@@ -255,14 +252,6 @@ void next_frame_anchor() {
 // own differ from them by a constant of the block, added to its first sample's hi part, which is
 // small for the samples that lie in span j + 1 (where x_next is read).
 void block_positions(CurveRecord curve, uint first, out REAL x[BLOCK], out REAL x_next[BLOCK]) {
-  if (LATTICE != 0 && double_grid) {
-    for (int i = 0; i < BLOCK; ++i) {
-      const vec2 t = grid_point(first + uint(i));
-      x[i] = pair_sum(t, -frame_knot).x;
-      x_next[i] = pair_sum(t, -next_frame_knot).x;
-    }
-    return;
-  }
   const REAL k = REAL(int(first - anchor_sample));
   precise REAL near = k * step_high + anchor_position;
   precise REAL rest = k * step_low + anchor_low;

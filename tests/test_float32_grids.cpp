@@ -1,13 +1,13 @@
-// float32 grids: at the double t, and each sample placed in its own span's frame. Where doubles are sparse at t (|t| =
-// 1e9, where they lie 1.2e-7 apart, beside intervals of 2e-2 and 2e-5), the CPU's grid point t = i * step + a
-// (numpy.linspace's rule) is rounded to double's spacing, up to 6e-8 from the exact
-// a + i * step. The float32 shader rounds its grid samples the same way, ties to even: with a
-// dyadic step finer than that spacing every other sample is a tie. Judged against the CPU's
-// float64 at the same t, relative to max |f^(k)| over the samples, through each path a float32
-// grid takes: streamed in vec4 blocks (d = 1, dense) and one sample at a time (d = 2, sparse,
-// past both ends), into a device buffer, and in a batch beside an ordinary curve. And vec4
-// blocks, whose windows may hold samples of two spans, keep a narrow span's digits after a
-// span hundreds of times wider.
+// float32 grids: at the double t, and each sample placed in its own span's frame. Where
+// doubles are sparse at t (|t| = 1e9, where they lie 1.2e-7 apart, beside intervals of 2e-2 and
+// 2e-5), the CPU's grid point t = i * step + a (numpy.linspace's rule) is rounded to double's
+// spacing, up to 6e-8 from the exact a + i * step; float32 computes the same t. With a dyadic
+// step finer than that spacing, every other sample lies halfway between two doubles. Judged
+// against the CPU's float64 at the same t, relative to max |f^(k)| over the samples, through
+// each path such a grid takes: streamed (d = 1 and dense, d = 2 and sparse past both ends; the
+// double grid's module has no vec4 blocks), into a device buffer, and in a batch beside an
+// ordinary curve. And vec4 blocks, whose windows may hold samples of two spans, keep a narrow
+// span's digits after a span hundreds of times wider.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -95,7 +95,7 @@ TEST_F(Vulkan, Float32GridsLieAtTheDoubleT) {
         EXPECT_LE(error, 2e-6) << c.name << " degree " << degree << " order " << order;
         worst = std::max(worst, error);
         if (c.d == 1 && c.beyond == 0) {
-          EXPECT_TRUE(bspline::vulkan::testing::last_job_took_vec4_blocks(evaluator)) << c.name;
+          EXPECT_FALSE(bspline::vulkan::testing::last_job_took_vec4_blocks(evaluator)) << c.name;
         }
       }
       // Into a device buffer: the streamed job's bits.

@@ -340,8 +340,9 @@ Specialization specialization(std::span<const CurveJob> jobs, const DispatchShap
   s.wide_index = wide_index(shape.dispatch_samples);
   s.any_periodic = any_periodic ? 1 : 0;
   s.vector_store = vector_store(jobs, shape, one_dimension);
-  s.lattice = any_lattice && !any_explicit ? 1 : 0;
-  s.vec4_blocks = jobs.size() == 1 && vec4_blocks(jobs.front(), fitted) ? 1 : 0;
+  // float32 grids at the double t take the module that computes it, which has no vec4 blocks.
+  s.double_grid = any_lattice && !any_explicit ? 1 : 0;
+  s.vec4_blocks = jobs.size() == 1 && s.double_grid == 0 && vec4_blocks(jobs.front(), fitted) ? 1 : 0;
   return at_target(s, shape.target_base);
 }
 

@@ -63,13 +63,15 @@ static_assert(static_cast<int>(Extrapolation::nan) == BSPLINE_MODE_NAN);
 static_assert(static_cast<int>(Extrapolation::periodic) == BSPLINE_MODE_PERIODIC);
 
 // The specialization constants of evaluate.comp, one int each in the order of their ids (the
-// pipeline maps id i to bytes 4i..4i+3), and the module: vec4_blocks picks the one built with
-// BSPLINE_VEC4_BLOCKS, vector_store 3 the one built with BSPLINE_SCALAR_STORES.
+// pipeline maps id i to bytes 4i..4i+3), and the module.
 struct Specialization {
   std::int32_t degree = 0, dimension = 0, derivative = 0, workgroup = 64, run = 1, max_degree = 1, max_dimension = 1,
                batch = 0, tangents = 0, lanes = 1, explicit_positions = 0, extrapolation = -1, walk = 1, wide_index = 1,
-               any_periodic = 1, vector_store = 0, lattice = 0;
-  std::int32_t vec4_blocks = 0;  // not a constant: the module
+               any_periodic = 1, vector_store = 0;
+  // Not constants: the module. vec4_blocks: the one built with BSPLINE_VEC4_BLOCKS; double_grid
+  // (float32) the one built with BSPLINE_DOUBLE_GRID; vector_store 3 the one built with
+  // BSPLINE_SCALAR_STORES.
+  std::int32_t vec4_blocks = 0, double_grid = 0;
   auto operator<=>(const Specialization&) const = default;
 };
 #define BSPLINE_SPEC_AT(field, id) static_assert(offsetof(Specialization, field) == 4 * (id))
@@ -89,7 +91,6 @@ BSPLINE_SPEC_AT(walk, BSPLINE_SPEC_WALK);
 BSPLINE_SPEC_AT(wide_index, BSPLINE_SPEC_WIDE_INDEX);
 BSPLINE_SPEC_AT(any_periodic, BSPLINE_SPEC_ANY_PERIODIC);
 BSPLINE_SPEC_AT(vector_store, BSPLINE_SPEC_VECTOR_STORE);
-BSPLINE_SPEC_AT(lattice, BSPLINE_SPEC_LATTICE);
 BSPLINE_SPEC_AT(vec4_blocks, BSPLINE_SPEC_COUNT);
 #undef BSPLINE_SPEC_AT
 

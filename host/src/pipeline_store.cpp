@@ -7,6 +7,7 @@
 #include "evaluate_blocks_f64.h"
 #include "evaluate_f32.h"
 #include "evaluate_f64.h"
+#include "evaluate_grid_f32.h"
 #include "evaluate_scalar_f32.h"
 #include "evaluate_scalar_f64.h"
 #include "write_only_f32.h"
@@ -36,6 +37,7 @@ Program::Program(VkDevice device, const VolkDeviceTable& vk, Precision precision
       scalar_module_ = f64 ? make_module(evaluate_scalar_f64, sizeof evaluate_scalar_f64)
                            : make_module(evaluate_scalar_f32, sizeof evaluate_scalar_f32);
     }
+    if (!f64) grid_module_ = make_module(evaluate_grid_f32, sizeof evaluate_grid_f32);
   }
 
   VkDescriptorSetLayoutBinding bindings[BSPLINE_BINDING_COUNT];
@@ -74,7 +76,8 @@ VkPipeline Program::pipeline(const Specialization& constants, double& seconds) {
   info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
   info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
   // (Without the scalar module, evaluate.comp stores a d = 3 sample's values one by one.)
-  info.stage.module = constants.vec4_blocks != 0 && blocks_module_    ? blocks_module_.get()
+  info.stage.module = constants.double_grid != 0 && grid_module_      ? grid_module_.get()
+                      : constants.vec4_blocks != 0 && blocks_module_  ? blocks_module_.get()
                       : constants.vector_store == 3 && scalar_module_ ? scalar_module_.get()
                                                                       : module_.get();
   info.stage.pName = "main";

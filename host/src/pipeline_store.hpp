@@ -42,6 +42,7 @@ class Program {
   Owned<VkShaderModule> module_;
   Owned<VkShaderModule> blocks_module_;  // evaluate.comp with BSPLINE_VEC4_BLOCKS
   Owned<VkShaderModule> scalar_module_;  // evaluate.comp with BSPLINE_SCALAR_STORES (scalar_layout only)
+  Owned<VkShaderModule> grid_module_;    // float32's evaluate.comp with BSPLINE_DOUBLE_GRID
   Owned<VkDescriptorSetLayout> set_layout_;
   Owned<VkPipelineLayout> pipeline_layout_;
   std::mutex mutex_;  // guards pipelines_
