@@ -239,8 +239,8 @@ REAL span_position(CurveRecord curve, uint g, uint j, uint last_span, out bool o
 REAL block_position(CurveRecord curve, uint g) { return anchored_position(g); }
 // vec4 blocks (never LATTICE's: its module has none): the anchor in the _next cache's frame
 // (from l_{j+1}: span j's width and remainder on), set by next_frame_anchor() where the caches
-// or the anchor change. In span j's frame a sample of span j + 1 would carry the rounding of span j's
-// scale, which can be most of a far narrower span j + 1's digits.
+// or the anchor change. In span j's frame a sample of span j + 1 would carry the rounding of
+// span j's scale, which can be most of a far narrower span j + 1's digits.
 vec2 next_anchor = vec2(0.0);
 void next_frame_anchor() {
   next_anchor = pair_sum(vec2(anchor_position, anchor_low), -vec2(span_width, left_remainder));
