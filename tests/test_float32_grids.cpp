@@ -135,27 +135,51 @@ TEST_F(Vulkan, Float32GridsTakeDoublesRoundingAtTies) {
   std::printf("[ measured ] float32 grids at |t| = 5.6e12 (doubles 1e-3 apart): worst %.3g\n", worst);
 }
 
-// A batch rounds the curve whose t needs it and leaves its neighbour (an ordinary domain) as it
-// is: both within the bound of the CPU at the double t.
+// A batch computes the double t for the curve whose t needs it and leaves its neighbour (an
+// ordinary domain) as it is: both within the bound of the CPU at the double t, values and (a
+// plan with tangents, recorded into a buffer) f'.
 TEST_F(Vulkan, Float32BatchGridsLieAtTheDoubleT) {
   const std::vector<Spline> splines = {offset_spline(-1e9, 0x1p-10, 50, 3, 1), offset_spline(0.0, 10.0, 30, 3, 2)};
   Batch batch(*context_, splines, Precision::f32);
   const std::vector<CurveRequest> requests = {{(std::size_t{1} << 14) + 1, {}, {}}, {2001, {}, {}}};
   double worst = 0;
+  auto check = [&](std::size_t i, int order, const std::vector<double>& got) {
+    const Spline& s = splines[i];
+    const double error = grid_error(s, requests[i].count, s.domain_begin(), s.domain_end(), order, got);
+    EXPECT_LE(error, 2e-6) << "curve " << i << " order " << order;
+    worst = std::max(worst, error);
+  };
   for (int order : {0, 1, 2}) {
     BatchPlacement placement;
     const std::vector<double> values = batch.evaluate(requests, order, {}, &placement);
     for (std::size_t i = 0; i < splines.size(); ++i) {
-      const Spline& s = splines[i];
-      const std::size_t n = requests[i].count * s.dimension();
-      const std::vector<double> got(values.begin() + static_cast<std::ptrdiff_t>(placement.positions[i]),
-                                    values.begin() + static_cast<std::ptrdiff_t>(placement.positions[i] + n));
-      const double error = grid_error(s, requests[i].count, s.domain_begin(), s.domain_end(), order, got);
-      EXPECT_LE(error, 2e-6) << "curve " << i << " order " << order;
-      worst = std::max(worst, error);
+      const auto first = values.begin() + static_cast<std::ptrdiff_t>(placement.positions[i]);
+      check(
+          i, order,
+          std::vector<double>(first, first + static_cast<std::ptrdiff_t>(requests[i].count * splines[i].dimension())));
     }
   }
-  std::printf("[ measured ] float32 batch grids against the CPU's float64 at the double t: worst %.3g\n", worst);
+  BatchPlan plan = batch.plan(requests, Layout::packed, true);
+  const BatchPlacement& placement = plan.placement();
+  Buffer out(*context_, placement.end, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+  batch.evaluate_into(plan, out.handle());
+  const auto* bytes = static_cast<const unsigned char*>(out.mapped());
+  for (std::size_t i = 0; i < splines.size(); ++i) {
+    for (int order : {0, 1}) {
+      const VkDeviceSize start = order == 0 ? placement.positions[i] : placement.tangents[i];
+      std::vector<double> got;
+      for (std::size_t sample = 0; sample < requests[i].count; ++sample) {
+        const auto* value = reinterpret_cast<const float*>(bytes + start + sample * placement.stride[i]);
+        got.insert(got.end(), value, value + splines[i].dimension());
+      }
+      check(i, order, got);
+    }
+  }
+  batch.forget(out.handle());
+  std::printf(
+      "[ measured ] float32 batch grids (values, f' and tangents) against the CPU's float64 at the double t: "
+      "worst %.3g\n",
+      worst);
 }
 
 // Spans of 1e-3 with one of 4e-6 among them every 20 (random values: steep in the narrow ones),
