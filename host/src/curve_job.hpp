@@ -46,7 +46,7 @@ struct CurveJob {
   double range_a = 0, range_b = 0, step = 0;  // the uniform grid (0 with explicit positions)
   bool explicit_positions = false;
   std::uint32_t mode = BSPLINE_MODE_EXTEND;  // Extrapolation::error is checked here, then extends
-  std::uint32_t lattice = 0;                 // float32 grids: the flags of their rounding (interface.h)
+  std::uint32_t lattice = 0;                 // float32 grids at the double t: their flags (interface.h)
   CurvePlacement placement;
 };
 
