@@ -1,4 +1,4 @@
-// float32's LATTICE (shaders/interface.h): the CPU's grid point t_i = fl(fl(i * step) + a)
+// float32's double grid (shaders/interface.h's lattice flags): the CPU's grid point t_i = fl(fl(i * step) + a)
 // (bspline/grid.hpp, numpy.linspace's rule) computed exactly, with integers. Where doubles are
 // sparse beside the knot intervals, the double t differs from the exact a + i * step by up to
 // half of double's spacing q there, which float resolves inside an interval; and a grid's
@@ -7,8 +7,10 @@
 // product is formed exactly (85 bits, from 32-bit words) and rounded to 53 bits, then a + p to
 // a multiple of q (a is one, and the host takes every t in one binade), ties to even in t.
 // The record then holds a - t_0 and the step as the 64 bits of their doubles. Included by
-// evaluate.comp in its float32 build, after pairs.glsl; without BSPLINE_DOUBLE_GRID (every
-// module but evaluate_grid_f32) only the names position.glsl reads, which it leaves unused.
+// evaluate.comp in its float32 build, after pairs.glsl. A module of its own (evaluate_grid_f32,
+// built with BSPLINE_DOUBLE_GRID), not a specialization constant: lavapipe spends about 35 ms
+// of each pipeline's creation on this code even where a constant leaves it out. The other
+// modules get only the names position.glsl reads, double_grid a constant false there.
 #ifndef BSPLINE_DOUBLE_GRID_GLSL
 #define BSPLINE_DOUBLE_GRID_GLSL
 
@@ -71,10 +73,11 @@ uint grid_last = 0u;          // the index of its last sample, which lies at ran
 vec2 grid_end = vec2(0.0);    // range_b
 
 void read_double_grid(CurveRecord curve) {
-  double_grid = ((curve.flags >> BSPLINE_LATTICE_SHIFT) & 0xffu) != 0u;
+  const uint biased = (curve.flags >> BSPLINE_LATTICE_SHIFT) & 0xffu;  // q's float exponent, or 0
+  double_grid = biased != 0u;
   grid_step = decode_double(curve.step);
   const Double start = decode_double(curve.range_a);  // a multiple of q
-  lattice_exponent = int((curve.flags >> BSPLINE_LATTICE_SHIFT) & 0xffu) - 127;
+  lattice_exponent = int(biased) - 127;
   const int shift = start.unit - lattice_exponent;
   grid_start_negative = start.negative;
   grid_start = shift >= 0 ? shift_left64(start.mantissa, shift) : shift_right64(start.mantissa, min(-shift, 63));

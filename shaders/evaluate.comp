@@ -80,15 +80,6 @@ const int VEC4_BLOCKS = 1;
 #else
 const int VEC4_BLOCKS = 0;
 #endif
-// LATTICE (the module built with BSPLINE_DOUBLE_GRID, float32): the curves whose record has
-// lattice flags take each grid sample's t as the CPU computes it (shaders/double_grid.glsl). A
-// define, as VEC4_BLOCKS: lavapipe spends about 35 ms of each pipeline's creation on that code
-// even where a constant leaves it out.
-#ifdef BSPLINE_DOUBLE_GRID
-const int LATTICE = 1;
-#else
-const int LATTICE = 0;
-#endif
 const int BLOCK = 4;
 
 #ifndef BSPLINE_FLOAT64

@@ -122,7 +122,7 @@ vec2 exact_position(CurveRecord curve, uint g, out bool outside, out bool moved)
     x = positions[g];
   } else if (is_last(curve, local)) {
     x = curve.range_b;
-  } else if (LATTICE != 0 && double_grid) {
+  } else if (double_grid) {
     x = grid_point(g);
   } else {
     x = pair_sum(curve.range_a, pair_multiple(curve.step, local));
@@ -164,15 +164,15 @@ REAL anchor_low = REAL(0);
 REAL step_high = REAL(0);
 REAL step_low = REAL(0);
 
-// LATTICE (shaders/double_grid.glsl): every grid sample at the CPU's double t, each placed in
-// its frame from its own exact t - t_0 and the frame's origin l_j - t_0 (frame_knot, which
-// follows the anchor's frame), not from the anchor.
+// A double grid's curve (shaders/double_grid.glsl): every grid sample at the CPU's double t,
+// each placed in its frame from its own exact t - t_0 and the frame's origin l_j - t_0
+// (frame_knot, which follows the anchor's frame), not from the anchor.
 vec2 frame_knot = vec2(0.0);
 
 // Splits `curve`'s step for span_position, or reads its double grid (once per curve an
 // invocation takes).
 void split_step(CurveRecord curve) {
-  if (LATTICE != 0) read_double_grid(curve);
+  read_double_grid(curve);
   const int bits = findMSB(LANES * RUN - 1) + 1;  // of the largest index difference
   step_high = uintBitsToFloat(floatBitsToUint(curve.step.x) & (0xffffffffu << uint(bits)));
   precise REAL rest = curve.step.x - step_high;
@@ -195,7 +195,7 @@ REAL place_in_span(CurveRecord curve, uint g, uint j, vec2 t, bool moved) {
   const vec2 knot = knot_pair(curve.knot_base + j);
   const vec2 u = pair_sum(t, -knot);
   set_anchor(g, u, moved);
-  if (LATTICE != 0) frame_knot = knot;
+  if (double_grid) frame_knot = knot;
   return u.x;
 }
 
@@ -205,14 +205,14 @@ void follow_frame(REAL remainder) {
   const vec2 moved = pair_sum(vec2(anchor_position, anchor_low), -vec2(span_width, remainder));
   anchor_position = moved.x;
   anchor_low = moved.y;
-  if (LATTICE != 0) frame_knot = pair_sum(frame_knot, vec2(span_width, remainder));
+  if (double_grid) frame_knot = pair_sum(frame_knot, vec2(span_width, remainder));
 }
 
 // Sample g's position in the cached span's frame from the anchor: k * step_high is exact, its sum
 // with the anchor's hi rounds once to the (small) result, and the rest adds the low parts.
-// LATTICE: from g's double t and the frame's origin.
+// A double grid's: from g's double t and the frame's origin.
 REAL anchored_position(uint g) {
-  if (LATTICE != 0 && double_grid) return pair_sum(grid_point(g), -frame_knot).x;
+  if (double_grid) return pair_sum(grid_point(g), -frame_knot).x;
   const REAL k = REAL(int(g - anchor_sample));
   precise REAL near = k * step_high + anchor_position;
   precise REAL rest = k * step_low + anchor_low;
@@ -237,10 +237,10 @@ REAL span_position(CurveRecord curve, uint g, uint j, uint last_span, out bool o
 // The same where the caller knows it lies in the cached spans (vec4 blocks: a uniform grid
 // inside the domain, its windows' ends checked).
 REAL block_position(CurveRecord curve, uint g) { return anchored_position(g); }
-// vec4 blocks (never LATTICE's: its module has none): the anchor in the _next cache's frame
-// (from l_{j+1}: span j's width and remainder on), set by next_frame_anchor() where the caches
-// or the anchor change. In span j's frame a sample of span j + 1 would carry the rounding of
-// span j's scale, which can be most of a far narrower span j + 1's digits.
+// vec4 blocks (never a double grid's: its module has none): the anchor in the _next cache's
+// frame (from l_{j+1}: span j's width and remainder on), set by next_frame_anchor() each time
+// the caches step (step_next_cache). In span j's frame a sample of span j + 1 would carry the
+// rounding of span j's scale, which can be most of a far narrower span j + 1's digits.
 vec2 next_anchor = vec2(0.0);
 void next_frame_anchor() {
   next_anchor = pair_sum(vec2(anchor_position, anchor_low), -vec2(span_width, left_remainder));

@@ -45,7 +45,8 @@ REAL next_end(int n) { return span_reach; }
 #endif
 
 // With both caches holding the same span, the _next cache becomes span `j_next` (the one after):
-// next_span steps the span cache on (and the widths with it), and the two swap.
+// next_span steps the span cache on (and the widths with it), and the two swap. The anchor must
+// lie in span j's frame already (float32's positions in the _next frame follow from it).
 void step_next_cache(CurveRecord curve, uint j_next, int n) {
   next_span(curve, j_next, n, 1);
   for (int k = 0; k < LAMBDAS; ++k) {
@@ -69,6 +70,7 @@ void step_next_cache(CurveRecord curve, uint j_next, int n) {
   span_width = width;
   span_reach = span_width + span_width_next;
 #endif
+  next_frame_anchor();  // the anchor, in span j's frame, in the new _next cache's too
 }
 
 // VEC4_BLOCKS: this lane's BLOCK samples from `first`, each in span j (the cache) or j + 1
@@ -117,7 +119,6 @@ uint evaluate_blocks(uint first_sample, uint w) {
   if (j < last_span) {  // _next: span j + 1
     copy_cache_to_next();
     step_next_cache(curve, j + 1u, n);
-    next_frame_anchor();
   }
   bool unplaced;
   REAL x_last = span_position(curve, team + w * window + window - 1u, j, last_span, outside, unplaced);
@@ -142,7 +143,6 @@ uint evaluate_blocks(uint first_sample, uint w) {
     ++j;  // the span cache takes _next's span, and _next the one after
     copy_next_to_cache();
     step_next_cache(curve, j + 1u, n);
-    next_frame_anchor();
     x_start = block_position(curve, team + w * window);
     x_last = span_position(curve, team + w * window + window - 1u, j, last_span, outside, unplaced);
     if (unplaced || !(x_start <= x_last && x_last < next_end(n))) return w;

@@ -227,18 +227,16 @@ CurveRecord<Real> record_of(const CurveJob& job, std::size_t first) {
     r.step = job.step;
     r.domain_a = curve.domain.begin;
     r.domain_b = curve.domain.end;
-  } else if (job.lattice != 0) {  // the CPU's grid, computed exactly from its doubles
-    const double origin = curve.domain.begin;
-    r.range_a = bits_of(job.range_a - origin);
-    r.range_b = pair_of(job.range_b - origin);
-    r.step = bits_of(job.step);
-    r.domain_a = pair_of(0.0);
-    r.domain_b = pair_of(curve.domain.end - origin);
   } else {  // relative to t_0, the grid from the dispatch's first sample on
     const double origin = curve.domain.begin;
-    r.range_a = pair_of(job.range_a - origin + static_cast<double>(first) * job.step);
+    if (job.lattice != 0) {  // the CPU's grid, computed exactly from its doubles (from sample 0)
+      r.range_a = bits_of(job.range_a - origin);
+      r.step = bits_of(job.step);
+    } else {
+      r.range_a = pair_of(job.range_a - origin + static_cast<double>(first) * job.step);
+      r.step = pair_of(job.step);
+    }
     r.range_b = pair_of(job.range_b - origin);
-    r.step = pair_of(job.step);
     r.domain_a = pair_of(0.0);
     r.domain_b = pair_of(curve.domain.end - origin);
   }
