@@ -91,17 +91,23 @@ template <int FixedDegree = 0, bool InSpan = false, typename Knots, typename Lev
   }
   N[0] = zero + 1.0;
   const int value_levels = degree - order;
+  // Unrolled whatever the degree (FixedDegree's loops have constant bounds): GCC's own size
+  // limit keeps the larger triangles of vectors (degree 5 and up) as loops, whose indexing then
+  // goes through memory. The same operations in the same order either way.
+#pragma GCC unroll 16
   for (int p = 1; p <= degree; ++p) {
     const auto& level = level_of(p);
     // N[r] holds N_{j-p+1+r}^{p-1}, whose support is [lambda[r+1-p], lambda[r+1]).
     Value saved = zero;
     if (p <= value_levels) {
+#pragma GCC unroll 16
       for (int r = 0; r < p; ++r) {
         const Value temp = N[r] * level[r];
         N[r] = InSpan && r == 0 ? (lambda[1] - t) * temp : saved + (lambda[r + 1] - t) * temp;
         saved = (t - lambda[r + 1 - p]) * temp;
       }
     } else {
+#pragma GCC unroll 16
       for (int r = 0; r < p; ++r) {
         const Value temp = static_cast<double>(p) * N[r] * level[r];
         N[r] = saved - temp;

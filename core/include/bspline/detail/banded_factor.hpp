@@ -272,6 +272,9 @@ void BandedLU::factor(Rows& rows, Substitution* substitution) {
   auto build = [&](std::size_t r) __attribute__((always_inline)) {
     double* row = data + r * w;
     double* rhs = substitution != nullptr ? substitution->b + r * columns : nullptr;
+    // The slots a fill leaves zero are read by the scan below: ask for the band's memory (fresh,
+    // so not cached) a few rows ahead rather than wait for it there.
+    __builtin_prefetch(row + 32 * w, 1);
     rows.fill(r, std::span<double>(row, w), std::span<double>(rhs, columns));
     double largest = 0.0;
     for (std::size_t s = 0; s < w; ++s) largest = std::max(largest, std::abs(row[s]));
