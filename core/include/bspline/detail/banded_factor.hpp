@@ -193,6 +193,9 @@ struct Substitution {
     double x1 = b[k + 1], x2 = b[k + 2];
     auto step = [&](std::size_t j) __attribute__((always_inline)) {
       const double* u = f.upper(j);
+      // Memory read backwards, asked for some steps ahead (within the arrays).
+      __builtin_prefetch(f.upper(j > 32 ? j - 32 : 0));
+      __builtin_prefetch(b + (j > 64 ? j - 64 : 0));
       const double x = (b[j] - u[2] * x2 - u[1] * x1) * u[0];
       b[j] = x;
       x2 = x1;
@@ -274,7 +277,7 @@ void BandedLU::factor(Rows& rows, Substitution* substitution) {
     double* rhs = substitution != nullptr ? substitution->b + r * columns : nullptr;
     // The slots a fill leaves zero are read by the scan below: ask for the band's memory (fresh,
     // so not cached) a few rows ahead rather than wait for it there.
-    __builtin_prefetch(row + 32 * w, 1);
+    __builtin_prefetch(data + std::min(r + 32, n - 1) * w, 1);
     rows.fill(r, std::span<double>(row, w), std::span<double>(rhs, columns));
     double largest = 0.0;
     for (std::size_t s = 0; s < w; ++s) largest = std::max(largest, std::abs(row[s]));
