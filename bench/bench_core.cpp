@@ -5,13 +5,16 @@
 //            d = 3, degree 5, and on every hardware thread
 //   random   1e6 samples in random order
 //   memory   peak RSS of fitting m = 1e7 scalar points (run in a child process)
-// The data is the same as bench/scipy_bench.py makes: t_i = i + 0.5 sin(i), p_i = sin(t_i / 7)
+// The jobs of a ratio (the fits and Thomas; the evaluations and the write bound) take alternated
+// turns, each figure the best of its turns. The data is the same as bench/scipy_bench.py makes: t_i = i + 0.5 sin(i),
+// p_i = sin(t_i / 7)
 // + 0.1 cos(3 t_i), so the two programs time the same job.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -57,6 +60,19 @@ double best_time(int repeats, F&& f) {
   return best;
 }
 
+// The same for jobs compared with each other, their turns alternated (f, g, ..., f, g, ...):
+// a slow phase of the machine then weighs on all of them, not on one side of a ratio.
+template <typename... F>
+std::array<double, sizeof...(F)> best_times(int repeats, F&&... f) {
+  std::array<double, sizeof...(F)> best;
+  best.fill(1e300);
+  for (int r = 0; r < repeats; ++r) {
+    std::size_t k = 0;
+    ((best[k] = std::min(best[k], best_time(1, f)), ++k), ...);
+  }
+  return best;
+}
+
 double peak_fit_memory_gib(std::size_t count) {
   const pid_t child = fork();
   if (child == 0) {
@@ -75,22 +91,20 @@ double peak_fit_memory_gib(std::size_t count) {
 double bench_fits(const Data& data) {
   const bspline::Points points{data.t, data.p, 1};
   std::vector<double> second;
-  const double thomas = best_time(5, [&] { second = bench::thomas_natural_cubic(data.t, data.p); });
   bspline::Spline spline = bspline::interpolate(points, 3, bspline::Boundary::natural());
-  const double fit = best_time(5, [&] { spline = bspline::interpolate(points, 3, bspline::Boundary::natural()); });
-  std::printf("thomas         %10.4f s  (natural cubic, second derivatives by the Thomas algorithm)  checksum %.17g\n",
-              thomas, second[second.size() / 3]);
-  std::printf("fit            %10.4f s  (%.2fx Thomas)\n", fit, fit / thomas);
   Data periodic = data;
   periodic.p.back() = periodic.p.front();
   const bspline::Points closed{periodic.t, periodic.p, 1};
-  const auto time_fit = [&](const bspline::Points& on, int degree, const bspline::Boundary& boundary) {
-    return best_time(3, [&] { spline = bspline::interpolate(on, degree, boundary); });
+  const auto fit_of = [&](const bspline::Points& on, int degree, const bspline::Boundary& boundary) {
+    return [&spline, &on, degree, boundary] { spline = bspline::interpolate(on, degree, boundary); };
   };
-  const double linear = time_fit(points, 1, bspline::Boundary::natural());
-  const double quintic = time_fit(points, 5, bspline::Boundary::natural());
-  const double septic = time_fit(points, 7, bspline::Boundary::natural());
-  const double cyclic = time_fit(closed, 3, bspline::Boundary::periodic());
+  const auto [thomas, fit, linear, quintic, septic, cyclic] = best_times(
+      5, [&] { second = bench::thomas_natural_cubic(data.t, data.p); }, fit_of(points, 3, bspline::Boundary::natural()),
+      fit_of(points, 1, bspline::Boundary::natural()), fit_of(points, 5, bspline::Boundary::natural()),
+      fit_of(points, 7, bspline::Boundary::natural()), fit_of(closed, 3, bspline::Boundary::periodic()));
+  std::printf("thomas         %10.4f s  (natural cubic, second derivatives by the Thomas algorithm)  checksum %.17g\n",
+              thomas, second[second.size() / 3]);
+  std::printf("fit            %10.4f s  (%.2fx Thomas)\n", fit, fit / thomas);
   std::printf(
       "fits           degree 1 %.4f s (%.2fx Thomas)   degree 5 %.4f s (%.2fx)   degree 7 %.4f s (%.2fx)   "
       "periodic cubic %.4f s (%.2fx)\n",
@@ -106,27 +120,26 @@ void bench_sorted(const Data& data, const bspline::Spline& spline, std::size_t c
   bspline::grid_positions(0, count, a, b, x);
   std::vector<double> y(3 * count);
   const std::span<double> scalar(y.data(), count);
-  const double bound = best_time(5, [&] { bench::store_doubles(scalar, a); });
-  const double sorted = best_time(3, [&] { spline.evaluate(x, scalar, 0, {}, 1); });
-  std::printf("write bound    %10.4f s  %8.1f Mdoubles/s  (one core storing %zu doubles)\n", bound, count / bound / 1e6,
-              count);
-  std::printf("sorted eval    %10.4f s  %8.1f Msamples/s  (%zu samples, %.0f%% of the write bound; vectors: %s)\n",
-              sorted, count / sorted / 1e6, count, 100 * bound / sorted,
-              std::string(bspline::vector_variant()).c_str());
   std::vector<double> p3(3 * data.p.size());
   for (std::size_t i = 0; i < data.p.size(); ++i) {
     for (std::size_t k = 0; k < 3; ++k) p3[3 * i + k] = data.p[i] * static_cast<double>(k + 1) + static_cast<double>(k);
   }
   const bspline::Spline space = bspline::interpolate({data.t, p3, 3}, 3, bspline::Boundary::natural());
   const bspline::Spline quintic = bspline::interpolate({data.t, data.p, 1}, 5, bspline::Boundary::natural());
-  const double spatial = best_time(3, [&] { space.evaluate(x, y, 0, {}, 1); });
-  const double fifth = best_time(3, [&] { quintic.evaluate(x, scalar, 0, {}, 1); });
+  std::vector<double> check(count);
+  const auto [bound, sorted, spatial, fifth, all] = best_times(
+      5, [&] { bench::store_doubles(scalar, a); }, [&] { spline.evaluate(x, scalar, 0, {}, 1); },
+      [&] { space.evaluate(x, y, 0, {}, 1); }, [&] { quintic.evaluate(x, scalar, 0, {}, 1); },
+      [&] { spline.evaluate(x, check, 0, {}, 0); });
+  std::printf("write bound    %10.4f s  %8.1f Mdoubles/s  (one core storing %zu doubles)\n", bound, count / bound / 1e6,
+              count);
+  std::printf("sorted eval    %10.4f s  %8.1f Msamples/s  (%zu samples, %.0f%% of the write bound; vectors: %s)\n",
+              sorted, count / sorted / 1e6, count, 100 * bound / sorted,
+              std::string(bspline::vector_variant()).c_str());
   std::printf(
       "sorted others  d = 3 cubic %.4f s (%.0f%% of 3x the write bound)   degree 5 %.4f s (%.0f%% of the bound)\n",
       spatial, 300 * bound / spatial, fifth, 100 * bound / fifth);
   const unsigned threads = bspline::resolve_threads(0);
-  std::vector<double> check(count);
-  const double all = best_time(3, [&] { spline.evaluate(x, check, 0, {}, 0); });
   spline.evaluate(x, scalar, 0, {}, 1);
   std::printf("sorted threads %10.4f s  %8.1f Msamples/s  (%u threads: %.2fx one; %s)\n", all, count / all / 1e6,
               threads, sorted / all,
