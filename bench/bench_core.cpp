@@ -6,9 +6,8 @@
 //   random   1e6 samples in random order
 //   memory   peak RSS of fitting m = 1e7 scalar points (run in a child process)
 // The jobs of a ratio (the fits and Thomas; the evaluations and the write bound) take alternated
-// turns, each figure the best of its turns. The data is the same as bench/scipy_bench.py makes: t_i = i + 0.5 sin(i),
-// p_i = sin(t_i / 7)
-// + 0.1 cos(3 t_i), so the two programs time the same job.
+// turns, each figure the best of its turns. The data is the same as bench/scipy_bench.py makes:
+// t_i = i + 0.5 sin(i), p_i = sin(t_i / 7) + 0.1 cos(3 t_i), so the two programs time the same job.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
