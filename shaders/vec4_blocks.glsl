@@ -73,8 +73,38 @@ void step_next_cache(CurveRecord curve, uint j_next, int n) {
   next_frame_anchor();  // the anchor, in span j's frame, in the new _next cache's too
 }
 
+#ifndef BSPLINE_FLOAT64
+// float32's value at x (the frame of the cache `next` picks) by de Boor's algorithm: the span's
+// n + 1 coefficients combined level by level, d_r <- d_{r-1} + alpha (d_r - d_{r-1}), alpha =
+// (x - lambda_{j-n+r}) / (lambda_{j+1+r-p} - lambda_{j-n+r}). Level p's denominators are those of
+// the basis triangle's level n + 1 - p, so it reads the same cache. For one component it takes
+// about a quarter fewer operations than the triangle and the sum (three differences x - lambda
+// instead of six), and on lavapipe the blocks' time is their arithmetic and their stores. Its
+// combinations are convex inside the span: the rounding stays within float32's bound. float64
+// keeps the triangle, whose order of operations is the CPU's.
+REAL de_boor(REAL x, int n, bool next) {
+  REAL d[BASIS];
+  for (int r = 0; r <= MAX_DEGREE; ++r) {
+    if (r <= n) d[r] = cached_coefficient(next, r);
+  }
+  for (int p = 1; p <= MAX_DEGREE; ++p) {
+    if (p > n) continue;
+    const int q = n + 1 - p;  // the triangle's level with these denominators
+    const int level = q * (q - 1) / 2;
+    for (int r = MAX_DEGREE; r >= 1; --r) {  // r = n .. p, downwards: d_{r-1} is still level p - 1's
+      if (r > n || r < p) continue;
+      const int i = r - p;
+      precise REAL alpha = (x - cached_knot(next, n + i - q)) * cached_inverse(next, level + i);
+      d[r] = d[r - 1] + alpha * (d[r] - d[r - 1]);
+    }
+  }
+  return d[n];
+}
+#endif
+
 // VEC4_BLOCKS: this lane's BLOCK samples from `first`, each in span j (the cache) or j + 1
-// (the _next cache) as it lies, stored as one vector.
+// (the _next cache) as it lies, stored as one vector: float64 by the basis triangle, float32 by
+// de Boor's algorithm.
 void evaluate_block(CurveRecord curve, uint first, int n, uint j, uint last_span) {
   REAL v[BLOCK];
   REAL positions_of_block[BLOCK];
@@ -83,6 +113,7 @@ void evaluate_block(CurveRecord curve, uint first, int n, uint j, uint last_span
   for (int i = 0; i < BLOCK; ++i) {
     const REAL x = positions_of_block[i];
     bool next = x >= next_begin(n);  // past l_{j+1}
+#ifdef BSPLINE_FLOAT64
     REAL N[BASIS];
     REAL T[BASIS];
     basis_functions(next ? in_next_frame[i] : x, n, next, N, T);
@@ -91,6 +122,9 @@ void evaluate_block(CurveRecord curve, uint first, int n, uint j, uint last_span
       if (r <= n) sum += cached_coefficient(next, r) * N[r];
     }
     v[i] = DERIVATIVE > n ? REAL(0) : sum;  // (inside the domain: never NaN)
+#else
+    v[i] = de_boor(next ? in_next_frame[i] : x, n, next);  // (float32's DERIVATIVE is 0)
+#endif
   }
   values4[(curve.output_base + first - curve.sample_start) / uint(BLOCK)] = REAL4(v[0], v[1], v[2], v[3]);
 }
