@@ -86,18 +86,20 @@ CollocationSystem build_system(const Problem& problem) {
       }
       return;
     }
-    // Periodic: N[k] multiplies unknown (row + k - s) mod m, the row's band offset k - s.
-    RowBasis<Degree> basis(problem, system.knots);
-    std::array<double, max_degree + 1> N;
+    // Periodic: row r is point r, the basis on span r + n at t_r (row_at), its bases computed a
+    // block of rows at a time; N[k] multiplies unknown (row + k - s) mod m, the row's band offset
+    // k - s.
+    PointRowBases<Degree> bases;
+    const std::span<const double> t = problem.points.t;
     for (std::size_t r = 0; r < size; ++r) {
-      const Row row = basis.compute(r, N);
+      const double* N = bases.row(system.knots, t, degree, r, size - 1);
       for (int k = 0; k <= degree; ++k) {
-        if (N[static_cast<std::size_t>(k)] == 0.0) continue;
+        if (N[k] == 0.0) continue;
         const int offset = k - periodic_shift(degree);
-        if (offset < -lower || offset > upper) throw overflow_error(r, row.t);
-        system.matrix.at(r, offset) = N[static_cast<std::size_t>(k)];
+        if (offset < -lower || offset > upper) throw overflow_error(r, t[r]);
+        system.matrix.at(r, offset) = N[k];
       }
-      std::copy_n(row.target, d, rhs.data() + r * d);
+      std::copy_n(problem.points.values.data() + r * d, d, rhs.data() + r * d);
     }
   });
   return system;
@@ -109,8 +111,12 @@ void unknowns_to_coefficients(const Problem& problem, std::span<const double> x,
   const auto n = static_cast<std::size_t>(problem.degree);
   const auto s = static_cast<std::size_t>(periodic_shift(problem.degree));
   c.resize((m + n) * d);
-  for (std::size_t q = 0; q < m; ++q) std::copy_n(x.data() + q * d, d, c.data() + (q + s) % m * d);
-  for (std::size_t k = 0; k < n; ++k) std::copy_n(c.data() + (m + k) % m * d, d, c.data() + (m + k) * d);
+  // Element by element (std::copy_n of d doubles is a call to memmove), and without a division
+  // for each: unknown q is coefficient (q + s) mod m.
+  for (std::size_t q = 0, to = s % m; q < m; ++q, to = to + 1 == m ? 0 : to + 1) {
+    for (std::size_t k = 0; k < d; ++k) c[to * d + k] = x[q * d + k];
+  }
+  for (std::size_t k = 0; k < n * d; ++k) c[m * d + k] = c[k];
 }
 
 double residual(const Problem& problem, std::span<const double> knots, std::span<const double> c,
@@ -120,28 +126,44 @@ double residual(const Problem& problem, std::span<const double> knots, std::span
   const double largest_p =  // the scale of the point rows, if visited
       include_points ? problem.checked.point_scale : std::numeric_limits<double>::min();
   double worst = 0.0;
-  std::array<double, max_degree + 2> N;
-  for_each_row(
-      problem,
-      [&](std::size_t row, const Row& r) {
-        std::size_t count = 0;
-        const double* cj = c.data() + row_entries(knots, n, r, N, count) * d;
-        for (std::size_t k = 0; k < d; ++k) {
-          double value = 0.0;
-          double magnitude = std::abs(r.target[k]);
-          for (std::size_t q = 0; q < count; ++q) {
-            value += N[q] * cj[q * d + k];
-            magnitude += std::abs(N[q] * cj[q * d + k]);
+  with_fixed_degree(n, [&]<int Degree>() {
+    // The point rows but an open system's last take their bases from a block at a time (the
+    // bits of row_entries', as in the fit's own rows); the other rows from row_entries.
+    PointRowBases<Degree> bases;
+    const std::size_t a = problem.left.size();
+    const std::size_t last_point = problem.intervals() - 1;
+    std::array<double, max_degree + 2> N;
+    for_each_row(
+        problem,
+        [&](std::size_t row, const Row& r) {
+          std::size_t count = static_cast<std::size_t>(n) + 1;
+          const double* basis = N.data();
+          std::size_t first = 0;
+          if (row >= a && row - a <= last_point) {  // point row i: span i + n at t_i
+            first = row - a;
+            basis = bases.row(knots, problem.points.t, n, first, last_point);
+          } else {
+            first = row_entries(knots, n, r, N, count);
           }
-          const double miss = r.target[k] - value;
-          if (!residual.empty()) residual[row * d + k] = miss;
-          const double scale = r.order == 0 ? largest_p : std::max(magnitude, std::numeric_limits<double>::min());
-          const double relative = std::abs(miss) / scale;
-          worst = std::isnan(relative) || std::isnan(worst) ? std::numeric_limits<double>::quiet_NaN()
-                                                            : std::max(worst, relative);
-        }
-      },
-      include_points);
+          const double* cj = c.data() + first * d;
+          for (std::size_t k = 0; k < d; ++k) {
+            double value = 0.0;
+            double magnitude = std::abs(r.target[k]);
+            for (std::size_t q = 0; q < count; ++q) {
+              value += basis[q] * cj[q * d + k];
+              magnitude += std::abs(basis[q] * cj[q * d + k]);
+            }
+            const double miss = r.target[k] - value;
+            if (!residual.empty()) residual[row * d + k] = miss;
+            const double scale = r.order == 0 ? largest_p : std::max(magnitude, std::numeric_limits<double>::min());
+            const double relative = std::abs(miss) / scale;
+            worst = std::isnan(relative) || std::isnan(worst) ? std::numeric_limits<double>::quiet_NaN()
+                                                              : std::max(worst, relative);
+          }
+        },
+        include_points);
+  });
+  std::array<double, max_degree + 2> N;
   if (!residual.empty() && include_points) {  // jump rows: as narrow_jump_row made them
     const std::size_t a = problem.left.size();
     for_each_row(

@@ -8,7 +8,6 @@
 #include <array>
 #include <cassert>
 #include <cmath>
-#include <limits>
 #include <optional>
 #include <string>
 
@@ -198,34 +197,6 @@ class OpenRowColumns {
 
 // The knot vector of the problem (seed step 1), checked to be resolvable.
 detail::Vector<double> problem_knots(const Problem& problem);
-
-// The basis row r of the system, for Degree (> 0: a compile-time constant the loops unroll
-// on). The span reciprocals are cached between consecutive rows, which mostly share a span or
-// follow one another.
-template <int Degree>
-class RowBasis {
- public:
-  RowBasis(const Problem& problem, std::span<const double> knots) : problem_(problem), knots_(knots) {}
-
-  // The row, with N[k] for coefficient row.span - n + k.
-  Row compute(std::size_t r, std::array<double, max_degree + 1>& N) {
-    const Row row = row_at(problem_, r);
-    compute(row.span, row.t, row.order, N);
-    return row;
-  }
-  // The basis of order `order` at t on span `span`.
-  void compute(std::size_t span, double t, int order, std::array<double, max_degree + 1>& N) {
-    const int degree = Degree > 0 ? Degree : problem_.degree;
-    update_span_reciprocals<Degree>(knots_, degree, span, cached_span_, inverse_);
-    basis_functions<Degree>(knots_, degree, span, inverse_, t, order, N);
-  }
-
- private:
-  const Problem& problem_;
-  std::span<const double> knots_;
-  SpanReciprocals inverse_{};
-  std::size_t cached_span_ = std::numeric_limits<std::size_t>::max() - 1;
-};
 
 inline Error overflow_error(std::size_t r, double t) {
   // Only a basis that broke down (overflow in a derivative row) puts a nonzero off its columns.

@@ -69,9 +69,12 @@ class DenseLU {
 };
 
 double max_abs_entry(const BandedMatrix& a) {
-  double scale = 0.0;
+  double scale = 0.0;  // compared by value into a local, which stays in a register
   for (std::size_t i = 0; i < a.size(); ++i) {
-    for (int o = -a.lower(); o <= a.upper(); ++o) scale = std::max(scale, std::abs(a.at(i, o)));
+    for (int o = -a.lower(); o <= a.upper(); ++o) {
+      const double v = std::abs(a.at(i, o));
+      scale = v > scale ? v : scale;
+    }
   }
   return scale;
 }
@@ -79,6 +82,27 @@ double max_abs_entry(const BandedMatrix& a) {
 struct Entry {
   std::size_t row, column;
   double value;
+};
+
+// Rows and columns 0 .. n1 - 1 of a cyclic matrix, its leading block A11 (a plain band), as
+// BandedRows, read in place: row r holds columns r - lower .. r + upper there, none wrapped.
+struct LeadingBlockRows {
+  const BandedMatrix& a;
+  std::size_t n1;
+
+  std::size_t size() const { return n1; }
+  ColumnRange columns(std::size_t row) const {
+    const auto lower = static_cast<std::size_t>(a.lower());
+    return {row > lower ? row - lower : 0, std::min(n1 - 1, row + static_cast<std::size_t>(a.upper()))};
+  }
+  // rhs: row `row` of A12, already in place (factor_cyclic solves for it along the factorization).
+  void fill(std::size_t row, std::span<double> entries, [[maybe_unused]] std::span<double> rhs) const {
+    const ColumnRange range = columns(row);
+    for (std::size_t c = range.first; c <= range.last; ++c) {
+      const double v = a.at(row, static_cast<int>(static_cast<std::ptrdiff_t>(c) - static_cast<std::ptrdiff_t>(row)));
+      entries[c - range.first] = v == 0.0 ? 0.0 : v;  // a zero of either sign is the block's structural +0
+    }
+  }
 };
 
 }  // namespace
@@ -118,28 +142,32 @@ void BandedSolver::factor_cyclic(BandedMatrix&& a) {
   c.n1 = n - c.w;
   const std::size_t n1 = c.n1;
   const std::size_t w = c.w;
-  BandedMatrix a11(n1, kl, ku);
   c.x12.assign(n1 * w, 0.0);
   std::vector<double> s(w * w, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
+  // The entries outside A11, row by row: A12 (rows < n1, columns >= n1: the first kl rows'
+  // wrapped corner and the last ku rows of the block), A21 (the border, rows >= n1, columns
+  // < n1) and A22.
+  const auto place = [&](std::size_t i) {
     for (int o = -kl; o <= ku; ++o) {
       const double v = a.at(i, o);
       if (v == 0.0) continue;
       const auto col =
           static_cast<std::size_t>((static_cast<std::ptrdiff_t>(i + n) + o) % static_cast<std::ptrdiff_t>(n));
-      if (i < n1 && col < n1) {
-        a11.at(i, static_cast<int>(static_cast<std::ptrdiff_t>(col) - static_cast<std::ptrdiff_t>(i))) = v;
-      } else if (i < n1) {
+      if (i < n1 && col >= n1) {
         c.x12[i * w + (col - n1)] += v;
-      } else if (col >= n1) {
+      } else if (i >= n1 && col >= n1) {
         s[(i - n1) * w + (col - n1)] += v;
-      } else {
+      } else if (i >= n1) {
         c.border.push_back({i - n1, col, v});
       }
     }
-  }
-  band_ = std::make_unique<BandedLU>(std::move(a11));
-  band_->solve(c.x12, w);
+  };
+  // Rows kl .. n1 - ku - 1 lie inside A11 (the block's rows from n1 - ku on reach column n1).
+  const auto kl_rows = static_cast<std::size_t>(kl);
+  for (std::size_t i = 0; i < kl_rows; ++i) place(i);
+  for (std::size_t i = std::max(kl_rows, n1 - static_cast<std::size_t>(ku)); i < n; ++i) place(i);
+  LeadingBlockRows rows{a, n1};
+  band_ = std::make_unique<BandedLU>(BandedLU::from_rows(rows, c.x12, w));  // x12 = A11^-1 A12 on the way
   for (const Entry& e : c.border) {
     for (std::size_t k = 0; k < w; ++k) s[e.row * w + k] -= e.value * c.x12[e.column * w + k];
   }

@@ -142,6 +142,7 @@ Spline interpolate_as_given(const Points& points, int degree, const Boundary& bo
     const double refined_miss = residual(problem, knots, coefficients_of(refined, refined_storage), {});
     if (!(refined_miss < miss) && !std::isnan(miss)) break;  // no longer improving
     x = std::move(refined);
+    if (problem.periodic) periodic_coefficients = std::move(refined_storage);
     miss = refined_miss;
   }
   if (!(miss <= fail)) {
@@ -155,7 +156,8 @@ Spline interpolate_as_given(const Points& points, int degree, const Boundary& bo
                                              "an odd degree is not"
                                            : ""));
   }
-  if (problem.periodic) coefficients_of(x, periodic_coefficients);
+  // (periodic_coefficients holds x's coefficients: periodic systems always take the residual
+  // above, and a refinement that replaces x brings its own.)
   return Spline(detail::Checked(), degree, d, std::move(knots),
                 problem.periodic ? std::move(periodic_coefficients) : std::move(x), boundary);
 }
