@@ -68,13 +68,16 @@ class DenseLU {
   std::vector<std::size_t> pivot_;
 };
 
+// The larger of `largest` and |v| (NaN is passed over, as by std::max).
+double larger_magnitude(double largest, double v) {
+  v = std::abs(v);
+  return v > largest ? v : largest;
+}
+
 double max_abs_entry(const BandedMatrix& a) {
-  double scale = 0.0;  // compared by value into a local, which stays in a register
+  double scale = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    for (int o = -a.lower(); o <= a.upper(); ++o) {
-      const double v = std::abs(a.at(i, o));
-      scale = v > scale ? v : scale;
-    }
+    for (int o = -a.lower(); o <= a.upper(); ++o) scale = larger_magnitude(scale, a.at(i, o));
   }
   return scale;
 }
@@ -86,9 +89,11 @@ struct Entry {
 
 // Rows and columns 0 .. n1 - 1 of a cyclic matrix, its leading block A11 (a plain band), as
 // BandedRows, read in place: row r holds columns r - lower .. r + upper there, none wrapped.
+// `largest` gathers the largest |entry| of the rows read.
 struct LeadingBlockRows {
   const BandedMatrix& a;
   std::size_t n1;
+  double largest = 0.0;
 
   std::size_t size() const { return n1; }
   ColumnRange columns(std::size_t row) const {
@@ -96,12 +101,15 @@ struct LeadingBlockRows {
     return {row > lower ? row - lower : 0, std::min(n1 - 1, row + static_cast<std::size_t>(a.upper()))};
   }
   // rhs: row `row` of A12, already in place (factor_cyclic solves for it along the factorization).
-  void fill(std::size_t row, std::span<double> entries, [[maybe_unused]] std::span<double> rhs) const {
+  void fill(std::size_t row, std::span<double> entries, [[maybe_unused]] std::span<double> rhs) {
     const ColumnRange range = columns(row);
+    double row_largest = largest;  // a local: the band's stores could alias the member
     for (std::size_t c = range.first; c <= range.last; ++c) {
       const double v = a.at(row, static_cast<int>(static_cast<std::ptrdiff_t>(c) - static_cast<std::ptrdiff_t>(row)));
       entries[c - range.first] = v == 0.0 ? 0.0 : v;  // a zero of either sign is the block's structural +0
+      row_largest = larger_magnitude(row_largest, v);
     }
+    largest = row_largest;
   }
 };
 
@@ -133,10 +141,9 @@ void BandedSolver::factor_cyclic(BandedMatrix&& a) {
   cyclic_ = std::make_unique<Cyclic>();
   Cyclic& c = *cyclic_;
   c.w = static_cast<std::size_t>(std::max(kl, ku));
-  const double scale = max_abs_entry(a);
   // Small systems (where the corners would overlap the band) are factored dense.
   if (n <= 2 * static_cast<std::size_t>(kl + ku + 1) + c.w) {
-    c.s = std::make_unique<DenseLU>(a.to_dense(), n, scale, 0, n);
+    c.s = std::make_unique<DenseLU>(a.to_dense(), n, max_abs_entry(a), 0, n);
     return;
   }
   c.n1 = n - c.w;
@@ -147,9 +154,11 @@ void BandedSolver::factor_cyclic(BandedMatrix&& a) {
   // The entries outside A11, row by row: A12 (rows < n1, columns >= n1: the first kl rows'
   // wrapped corner and the last ku rows of the block), A21 (the border, rows >= n1, columns
   // < n1) and A22.
+  double scale = 0.0;  // the largest |entry|: of these rows here, of A11's as it is read
   const auto place = [&](std::size_t i) {
     for (int o = -kl; o <= ku; ++o) {
       const double v = a.at(i, o);
+      scale = larger_magnitude(scale, v);
       if (v == 0.0) continue;
       const auto col =
           static_cast<std::size_t>((static_cast<std::ptrdiff_t>(i + n) + o) % static_cast<std::ptrdiff_t>(n));
@@ -168,6 +177,7 @@ void BandedSolver::factor_cyclic(BandedMatrix&& a) {
   for (std::size_t i = std::max(kl_rows, n1 - static_cast<std::size_t>(ku)); i < n; ++i) place(i);
   LeadingBlockRows rows{a, n1};
   band_ = std::make_unique<BandedLU>(BandedLU::from_rows(rows, c.x12, w));  // x12 = A11^-1 A12 on the way
+  scale = std::max(scale, rows.largest);
   for (const Entry& e : c.border) {
     for (std::size_t k = 0; k < w; ++k) s[e.row * w + k] -= e.value * c.x12[e.column * w + k];
   }
