@@ -119,13 +119,25 @@ void unknowns_to_coefficients(const Problem& problem, std::span<const double> x,
   for (std::size_t k = 0; k < n * d; ++k) c[m * d + k] = c[k];
 }
 
+namespace {
+// max(worst, relative), or NaN where either is.
+double larger_or_nan(double worst, double relative) {
+  return std::isnan(relative) || std::isnan(worst) ? std::numeric_limits<double>::quiet_NaN()
+                                                   : std::max(worst, relative);
+}
+}  // namespace
+
 double residual(const Problem& problem, std::span<const double> knots, std::span<const double> c,
                 std::span<double> residual, bool include_points) {
   const int n = problem.degree;
   const std::size_t d = problem.points.dimension;
   const double largest_p =  // the scale of the point rows, if visited
       include_points ? problem.checked.point_scale : std::numeric_limits<double>::min();
+  // Rows of order 0 (the points) all measure their miss against largest_p, a positive double:
+  // dividing the largest |miss| once is the largest of the quotients (division by it is
+  // monotonic), without a division per value.
   double worst = 0.0;
+  double worst_value_miss = 0.0;
   with_fixed_degree(n, [&]<int Degree>() {
     // The point rows but an open system's last take their bases from a block at a time (the
     // bits of row_entries', as in the fit's own rows); the other rows from row_entries.
@@ -148,6 +160,13 @@ double residual(const Problem& problem, std::span<const double> knots, std::span
           const double* cj = c.data() + first * d;
           for (std::size_t k = 0; k < d; ++k) {
             double value = 0.0;
+            if (r.order == 0) {  // against largest_p: see worst_value_miss
+              for (std::size_t q = 0; q < count; ++q) value += basis[q] * cj[q * d + k];
+              const double miss = r.target[k] - value;
+              if (!residual.empty()) residual[row * d + k] = miss;
+              worst_value_miss = larger_or_nan(worst_value_miss, std::abs(miss));
+              continue;
+            }
             double magnitude = std::abs(r.target[k]);
             for (std::size_t q = 0; q < count; ++q) {
               value += basis[q] * cj[q * d + k];
@@ -155,14 +174,12 @@ double residual(const Problem& problem, std::span<const double> knots, std::span
             }
             const double miss = r.target[k] - value;
             if (!residual.empty()) residual[row * d + k] = miss;
-            const double scale = r.order == 0 ? largest_p : std::max(magnitude, std::numeric_limits<double>::min());
-            const double relative = std::abs(miss) / scale;
-            worst = std::isnan(relative) || std::isnan(worst) ? std::numeric_limits<double>::quiet_NaN()
-                                                              : std::max(worst, relative);
+            worst = larger_or_nan(worst, std::abs(miss) / std::max(magnitude, std::numeric_limits<double>::min()));
           }
         },
         include_points);
   });
+  worst = larger_or_nan(worst, worst_value_miss / largest_p);
   std::array<double, max_degree + 2> N;
   if (!residual.empty() && include_points) {  // jump rows: as narrow_jump_row made them
     const std::size_t a = problem.left.size();

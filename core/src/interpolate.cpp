@@ -129,21 +129,31 @@ Spline interpolate_as_given(const Points& points, int degree, const Boundary& bo
     certified = bound <= guaranteed && condition_miss <= refine;
     if (certified) miss = std::max(bound, condition_miss);
   }
-  if (std::isnan(miss)) miss = residual(problem, knots, coefficients_of(x, periodic_coefficients), {});
+  // A refinement step's right-hand side is the residual d - A x itself: kept from the residual
+  // that measured x's miss wherever a step is sure to follow (small systems) or did follow,
+  // rather than computed again.
   detail::Vector<double> correction;
+  if (std::isnan(miss)) {
+    if (x.size() <= small_system) correction.resize(x.size());
+    miss = residual(problem, knots, coefficients_of(x, periodic_coefficients), correction);
+  }
   for (int step = 0;
        !certified && step < max_refinements && (!(miss <= refine) || (step == 0 && x.size() <= small_system)); ++step) {
-    correction.resize(x.size());
-    residual(problem, knots, coefficients_of(x, periodic_coefficients), correction);
+    if (correction.size() != x.size()) {  // not kept
+      correction.resize(x.size());
+      residual(problem, knots, coefficients_of(x, periodic_coefficients), correction);
+    }
     solver.solve(correction, d);
     detail::Vector<double> refined = x;
     for (std::size_t i = 0; i < x.size(); ++i) refined[i] += correction[i];
     detail::Vector<double> refined_storage;
-    const double refined_miss = residual(problem, knots, coefficients_of(refined, refined_storage), {});
+    detail::Vector<double> refined_residual(x.size());
+    const double refined_miss = residual(problem, knots, coefficients_of(refined, refined_storage), refined_residual);
     if (!(refined_miss < miss) && !std::isnan(miss)) break;  // no longer improving
     x = std::move(refined);
     if (problem.periodic) periodic_coefficients = std::move(refined_storage);
     miss = refined_miss;
+    correction = std::move(refined_residual);  // the next step's right-hand side
   }
   if (!(miss <= fail)) {
     throw Error(ErrorKind::numerical,
