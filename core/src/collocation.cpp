@@ -158,13 +158,17 @@ double residual(const Problem& problem, std::span<const double> knots, std::span
             first = row_entries(knots, n, r, N, count);
           }
           const double* cj = c.data() + first * d;
+          double* out = residual.empty() ? nullptr : residual.data() + row * d;
+          // Locals per row: the residual's stores could alias what the lambda captures.
+          double row_value_miss = 0.0;
+          double row_worst = 0.0;
           for (std::size_t k = 0; k < d; ++k) {
             double value = 0.0;
             if (r.order == 0) {  // against largest_p: see worst_value_miss
               for (std::size_t q = 0; q < count; ++q) value += basis[q] * cj[q * d + k];
               const double miss = r.target[k] - value;
-              if (!residual.empty()) residual[row * d + k] = miss;
-              worst_value_miss = larger_or_nan(worst_value_miss, std::abs(miss));
+              if (out != nullptr) out[k] = miss;
+              row_value_miss = larger_or_nan(row_value_miss, std::abs(miss));
               continue;
             }
             double magnitude = std::abs(r.target[k]);
@@ -173,9 +177,12 @@ double residual(const Problem& problem, std::span<const double> knots, std::span
               magnitude += std::abs(basis[q] * cj[q * d + k]);
             }
             const double miss = r.target[k] - value;
-            if (!residual.empty()) residual[row * d + k] = miss;
-            worst = larger_or_nan(worst, std::abs(miss) / std::max(magnitude, std::numeric_limits<double>::min()));
+            if (out != nullptr) out[k] = miss;
+            row_worst =
+                larger_or_nan(row_worst, std::abs(miss) / std::max(magnitude, std::numeric_limits<double>::min()));
           }
+          worst_value_miss = larger_or_nan(worst_value_miss, row_value_miss);
+          worst = larger_or_nan(worst, row_worst);
         },
         include_points);
   });

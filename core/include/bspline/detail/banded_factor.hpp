@@ -14,6 +14,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cassert>
 #include <cmath>
@@ -124,8 +125,9 @@ class InverseBound {
 };
 
 // Forward and back substitution with the factors, shared by solve() and by the
-// factorization, which eliminates its first right-hand side as it goes. FixedColumns > 0 lets
-// the compiler unroll the common one-column case. Forward steps are taken in order 0, 1, ...
+// factorization, which eliminates its first right-hand side as it goes. FixedColumns > 0 (the
+// common 1, 2 and 3) lets the compiler unroll the loops over columns and carry the tridiagonal
+// back substitution's values in registers. Forward steps are taken in order 0, 1, ...
 template <std::size_t FixedColumns>
 struct Substitution {
   BandedFactors f;
@@ -168,7 +170,7 @@ struct Substitution {
   void back() const {
     const std::size_t c = columns();
     for (std::size_t k = f.n; k-- > 0;) {
-      if (c == 1 && f.tridiagonal(k)) {
+      if (FixedColumns > 0 && f.tridiagonal(k)) {
         k = back_tridiagonal(k);
         continue;
       }
@@ -185,21 +187,28 @@ struct Substitution {
     }
   }
 
-  // Back substitution's steps k, k - 1, ... while they are tridiagonal, for one column: x_{k+1}
-  // and x_{k+2} carried in registers. Returns the last step taken.
+  // Back substitution's steps k, k - 1, ... while they are tridiagonal, for FixedColumns (> 0)
+  // columns: x_{k+1} and x_{k+2} carried in registers. Returns the last step taken.
   std::size_t back_tridiagonal(std::size_t k) const {
+    constexpr std::size_t c = FixedColumns;
     std::size_t low = k;
     while (low > 0 && f.tridiagonal(low - 1)) --low;
-    double x1 = b[k + 1], x2 = b[k + 2];
+    std::array<double, c> x1, x2;
+    for (std::size_t i = 0; i < c; ++i) {
+      x1[i] = b[(k + 1) * c + i];
+      x2[i] = b[(k + 2) * c + i];
+    }
     auto step = [&](std::size_t j) __attribute__((always_inline)) {
       const double* u = f.upper(j);
       // Memory read backwards, asked for some steps ahead (within the arrays).
       __builtin_prefetch(f.upper(j > 32 ? j - 32 : 0));
-      __builtin_prefetch(b + (j > 64 ? j - 64 : 0));
-      const double x = (b[j] - u[2] * x2 - u[1] * x1) * u[0];
-      b[j] = x;
-      x2 = x1;
-      x1 = x;
+      __builtin_prefetch(b + (j > 64 ? j - 64 : 0) * c);
+      for (std::size_t i = 0; i < c; ++i) {
+        const double x = (b[j * c + i] - u[2] * x2[i] - u[1] * x1[i]) * u[0];
+        b[j * c + i] = x;
+        x2[i] = x1[i];
+        x1[i] = x;
+      }
     };
     if (bound != nullptr) {
       bound->tridiagonal_steps(k, low, step);  // one pass over the factors for both
@@ -210,11 +219,16 @@ struct Substitution {
   }
 };
 
-// Runs f with the Substitution for these columns (unrolled for one).
+// Runs f with the Substitution for these columns (unrolled for one, two and three: values,
+// curves in the plane and in space).
 template <typename F>
 void with_substitution(const BandedFactors& factors, double* b, std::size_t columns, F&& f) {
   if (columns == 1) {
     f(Substitution<1>{factors, b, 1});
+  } else if (columns == 2) {
+    f(Substitution<2>{factors, b, 2});
+  } else if (columns == 3) {
+    f(Substitution<3>{factors, b, 3});
   } else {
     f(Substitution<0>{factors, b, columns});
   }
