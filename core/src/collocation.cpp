@@ -148,40 +148,51 @@ double residual(const Problem& problem, std::span<const double> knots, std::span
     for_each_row(
         problem,
         [&](std::size_t row, const Row& r) {
-          std::size_t count = static_cast<std::size_t>(n) + 1;
-          const double* basis = N.data();
-          std::size_t first = 0;
-          if (row >= a && row - a <= last_point) {  // point row i: span i + n at t_i
-            first = row - a;
-            basis = bases.row(knots, problem.points.t, n, first, last_point);
-          } else {
-            first = row_entries(knots, n, r, N, count);
-          }
-          const double* cj = c.data() + first * d;
           double* out = residual.empty() ? nullptr : residual.data() + row * d;
-          // Locals per row: the residual's stores could alias what the lambda captures.
-          double row_value_miss = 0.0;
-          double row_worst = 0.0;
-          for (std::size_t k = 0; k < d; ++k) {
-            double value = 0.0;
-            if (r.order == 0) {  // against largest_p: see worst_value_miss
+          // Rows of order 0, the points: their misses, against largest_p (see worst_value_miss),
+          // over `count` entries from coefficient row cj. (A local maximum: the residual's
+          // stores could alias what the lambda captures.)
+          const auto value_misses = [&](const double* basis, const double* cj, auto count)
+              __attribute__((always_inline)) {
+            double row_miss = 0.0;
+            for (std::size_t k = 0; k < d; ++k) {
+              double value = 0.0;
               for (std::size_t q = 0; q < count; ++q) value += basis[q] * cj[q * d + k];
               const double miss = r.target[k] - value;
               if (out != nullptr) out[k] = miss;
-              row_value_miss = larger_or_nan(row_value_miss, std::abs(miss));
-              continue;
+              row_miss = larger_or_nan(row_miss, std::abs(miss));
             }
+            worst_value_miss = larger_or_nan(worst_value_miss, row_miss);
+          };
+          if (row >= a && row - a <= last_point) {  // point row i: span i + n at t_i, n + 1 entries
+            const std::size_t i = row - a;
+            const double* basis = bases.row(knots, problem.points.t, n, i, last_point);
+            if constexpr (Degree > 0) {
+              value_misses(basis, c.data() + i * d, std::integral_constant<std::size_t, Degree + 1>());
+            } else {
+              value_misses(basis, c.data() + i * d, static_cast<std::size_t>(n) + 1);
+            }
+            return;
+          }
+          std::size_t count = 0;
+          const double* cj = c.data() + row_entries(knots, n, r, N, count) * d;
+          if (r.order == 0) {  // an open system's last point row
+            value_misses(N.data(), cj, count);
+            return;
+          }
+          double row_worst = 0.0;  // against each value's own magnitude
+          for (std::size_t k = 0; k < d; ++k) {
+            double value = 0.0;
             double magnitude = std::abs(r.target[k]);
             for (std::size_t q = 0; q < count; ++q) {
-              value += basis[q] * cj[q * d + k];
-              magnitude += std::abs(basis[q] * cj[q * d + k]);
+              value += N[q] * cj[q * d + k];
+              magnitude += std::abs(N[q] * cj[q * d + k]);
             }
             const double miss = r.target[k] - value;
             if (out != nullptr) out[k] = miss;
             row_worst =
                 larger_or_nan(row_worst, std::abs(miss) / std::max(magnitude, std::numeric_limits<double>::min()));
           }
-          worst_value_miss = larger_or_nan(worst_value_miss, row_value_miss);
           worst = larger_or_nan(worst, row_worst);
         },
         include_points);
