@@ -143,9 +143,9 @@ BSPLINE_VECTOR_CLONES std::size_t evaluate_blocks(const Job& job, ReciprocalTabl
     // Inlined: a lambda is not cloned with its function, so as a call it would run the baseline.
     const auto triangle = [&](const double* lambda, const auto& level_of, Block* out) __attribute__((always_inline)) {
       if (job.order == 0) {
-        basis_triangle<FixedDegree, true>(n, lambda, level_of, t, 0, out);
+        basis_triangle<FixedDegree, TrianglePoint::in_span>(n, lambda, level_of, t, 0, out);
       } else {
-        basis_triangle<FixedDegree, true>(n, lambda, level_of, t, job.order, out);
+        basis_triangle<FixedDegree, TrianglePoint::in_span>(n, lambda, level_of, t, job.order, out);
       }
     };
     if (any_lane(next)) {

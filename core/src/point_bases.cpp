@@ -1,5 +1,6 @@
 #include "point_bases.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 #include "vector_clones.hpp"
@@ -34,7 +35,7 @@ BSPLINE_VECTOR_CLONES void point_bases_of(const double* knots, int runtime_degre
       return Lanes{levels[static_cast<std::size_t>(p - 1)] + q};
     };
     std::array<Block, max_degree + 1> N;
-    basis_triangle<Degree>(n, lambda, level_of, tq, 0, N.data());
+    basis_triangle<Degree, TrianglePoint::first_knot>(n, lambda, level_of, tq, 0, N.data());
     for (std::size_t l = 0; l < block_lanes; ++l) {
       for (std::size_t r = 0; r < width; ++r) out[(q + l) * width + r] = N[r][l];
     }
@@ -43,7 +44,7 @@ BSPLINE_VECTOR_CLONES void point_bases_of(const double* knots, int runtime_degre
     const auto level_of = [&](int p) __attribute__((always_inline)) {
       return levels[static_cast<std::size_t>(p - 1)] + q;
     };
-    basis_triangle<Degree>(n, knots + first_span + q, level_of, t[q], 0, out + q * width);
+    basis_triangle<Degree, TrianglePoint::first_knot>(n, knots + first_span + q, level_of, t[q], 0, out + q * width);
   }
 }
 
@@ -52,6 +53,7 @@ BSPLINE_VECTOR_CLONES void point_bases_of(const double* knots, int runtime_degre
 void point_bases(const double* knots, int degree, std::size_t first_span, std::size_t count, const double* t,
                  const std::array<const double*, max_degree>& levels, double* out) {
   assert(degree >= 1 && degree <= max_degree && first_span >= static_cast<std::size_t>(degree));
+  assert(std::equal(t, t + count, knots + first_span));
   with_fixed_degree(degree,
                     [&]<int Degree>() { point_bases_of<Degree>(knots, degree, first_span, count, t, levels, out); });
 }

@@ -17,7 +17,8 @@ namespace bspline {
 // where levels[p - 1][q + r] is level p's reciprocal r of that span (basis_functions_with's).
 // Compiled for the widest vectors the processor has; four consecutive spans go side by side,
 // each lane with its own span's knots and reciprocals, so every value has the bits of
-// basis_functions_with for one double.
+// basis_functions_with for one double. Precondition (asserted): t[q] is span s's first knot,
+// knots[s], as every point row's t_i is (TrianglePoint::first_knot: N_s is +0 there).
 void point_bases(const double* knots, int degree, std::size_t first_span, std::size_t count, const double* t,
                  const std::array<const double*, max_degree>& levels, double* out);
 

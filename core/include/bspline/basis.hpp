@@ -77,12 +77,22 @@ template <int FixedDegree = 0>
 // different spans, each given its own span's knots and reciprocals: the arithmetic per lane is
 // the same). Preconditions: those of basis_functions_with. Always inlined, so that it runs on
 // the vectors of the SIMD build that calls it.
-// InSpan: the caller keeps only lanes whose t lies in [lambda[0], lambda[1]) (and is not NaN).
-// There every value level's first term (lambda[1] - t) N[0] / (...) is >= +0, so adding it to
-// the zero before it gives itself, and the addition is left out: the same bits, a few adds fewer.
-template <int FixedDegree = 0, bool InSpan = false, typename Knots, typename Levels, typename Value>
+// Where t lies, as far as the caller knows it (every lane), which leaves out operations whose
+// results are exact: the same bits, fewer operations.
+//   in_span: the caller keeps only lanes whose t lies in [lambda[0], lambda[1]) (and is not
+//     NaN). There every value level's first term (lambda[1] - t) N[0] / (...) is >= +0, so
+//     adding it to the zero before it gives itself, and the addition is left out.
+//   first_knot: t == lambda[0] (the fit's point rows: t_i is its span's first knot), so also
+//     in_span. There t - lambda[0] is +0, so each level's last function N[p] is +0 and, at the
+//     next level, N[p] / (...) times anything is +0 too: those products and sums are left out
+//     (a cubic's 18 multiplications become 11).
+enum class TrianglePoint { anywhere, in_span, first_knot };
+template <int FixedDegree = 0, TrianglePoint Where = TrianglePoint::anywhere, typename Knots, typename Levels,
+          typename Value>
 [[gnu::always_inline]] inline void basis_triangle(int runtime_degree, const Knots& lambda, const Levels& level_of,
                                                   const Value& t, int order, Value* N) {
+  constexpr bool InSpan = Where != TrianglePoint::anywhere;
+  constexpr bool FirstKnot = Where == TrianglePoint::first_knot;
   const int degree = FixedDegree > 0 ? FixedDegree : runtime_degree;
   const Value zero{};  // 0 in every lane
   if (order > degree) {
@@ -102,9 +112,14 @@ template <int FixedDegree = 0, bool InSpan = false, typename Knots, typename Lev
     if (p <= value_levels) {
 #pragma GCC unroll 16
       for (int r = 0; r < p; ++r) {
+        if (FirstKnot && r > 0 && r == p - 1) {  // N[r], level p - 1's last, is +0
+          N[r] = saved;
+          saved = zero;
+          continue;
+        }
         const Value temp = N[r] * level[r];
         N[r] = InSpan && r == 0 ? (lambda[1] - t) * temp : saved + (lambda[r + 1] - t) * temp;
-        saved = (t - lambda[r + 1 - p]) * temp;
+        saved = FirstKnot && r == p - 1 ? zero : (t - lambda[r + 1 - p]) * temp;
       }
     } else {
 #pragma GCC unroll 16
