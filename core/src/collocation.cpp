@@ -120,11 +120,81 @@ void unknowns_to_coefficients(const Problem& problem, std::span<const double> x,
 }
 
 namespace {
+
 // max(worst, relative), or NaN where either is.
 double larger_or_nan(double worst, double relative) {
   return std::isnan(relative) || std::isnan(worst) ? std::numeric_limits<double>::quiet_NaN()
                                                    : std::max(worst, relative);
 }
+
+// The misses that residual() measures, into `residual` where it is not empty (the jump rows
+// not narrowed yet): the worst relative miss of the condition rows, and the largest |miss| of
+// the rows of order 0 (the points), which all measure theirs against the same largest |p|.
+struct RowMisses {
+  double worst_relative = 0.0;
+  double largest_value_miss = 0.0;
+};
+template <int Degree>
+RowMisses row_misses(const Problem& problem, std::span<const double> knots, std::span<const double> c,
+                     std::span<double> residual, bool include_points) {
+  const int n = Degree > 0 ? Degree : problem.degree;
+  const std::size_t d = problem.points.dimension;
+  // The point rows but an open system's last take their bases from a block at a time (the
+  // bits of row_entries', as in the fit's own rows); the other rows from row_entries.
+  PointRowBases<Degree> bases;
+  const std::size_t a = problem.left.size();
+  const std::size_t last_point = problem.intervals() - 1;
+  std::array<double, max_degree + 2> N;
+  RowMisses misses;
+  const auto visit = [&](std::size_t row, const Row& r) {
+    double* out = residual.empty() ? nullptr : residual.data() + row * d;
+    // A row of order 0 over `count` entries from coefficient row cj. (A local maximum: the
+    // residual's stores could alias what the lambda captures.)
+    const auto value_misses = [&](const double* basis, const double* cj, auto count) __attribute__((always_inline)) {
+      double row_miss = 0.0;
+      for (std::size_t k = 0; k < d; ++k) {
+        double value = 0.0;
+        for (std::size_t q = 0; q < count; ++q) value += basis[q] * cj[q * d + k];
+        const double miss = r.target[k] - value;
+        if (out != nullptr) out[k] = miss;
+        row_miss = larger_or_nan(row_miss, std::abs(miss));
+      }
+      misses.largest_value_miss = larger_or_nan(misses.largest_value_miss, row_miss);
+    };
+    if (row >= a && row - a <= last_point) {  // point row i: span i + n at t_i, n + 1 entries
+      const std::size_t i = row - a;
+      const double* basis = bases.row(knots, problem.points.t, n, i, last_point);
+      if constexpr (Degree > 0) {
+        value_misses(basis, c.data() + i * d, std::integral_constant<std::size_t, Degree + 1>());
+      } else {
+        value_misses(basis, c.data() + i * d, static_cast<std::size_t>(n) + 1);
+      }
+      return;
+    }
+    std::size_t count = 0;
+    const double* cj = c.data() + row_entries(knots, n, r, N, count) * d;
+    if (r.order == 0) {  // an open system's last point row
+      value_misses(N.data(), cj, count);
+      return;
+    }
+    double row_worst = 0.0;  // against each value's own magnitude
+    for (std::size_t k = 0; k < d; ++k) {
+      double value = 0.0;
+      double magnitude = std::abs(r.target[k]);
+      for (std::size_t q = 0; q < count; ++q) {
+        value += N[q] * cj[q * d + k];
+        magnitude += std::abs(N[q] * cj[q * d + k]);
+      }
+      const double miss = r.target[k] - value;
+      if (out != nullptr) out[k] = miss;
+      row_worst = larger_or_nan(row_worst, std::abs(miss) / std::max(magnitude, std::numeric_limits<double>::min()));
+    }
+    misses.worst_relative = larger_or_nan(misses.worst_relative, row_worst);
+  };
+  for_each_row(problem, visit, include_points);
+  return misses;
+}
+
 }  // namespace
 
 double residual(const Problem& problem, std::span<const double> knots, std::span<const double> c,
@@ -133,74 +203,14 @@ double residual(const Problem& problem, std::span<const double> knots, std::span
   const std::size_t d = problem.points.dimension;
   const double largest_p =  // the scale of the point rows, if visited
       include_points ? problem.checked.point_scale : std::numeric_limits<double>::min();
-  // Rows of order 0 (the points) all measure their miss against largest_p, a positive double:
-  // dividing the largest |miss| once is the largest of the quotients (division by it is
-  // monotonic), without a division per value.
-  double worst = 0.0;
-  double worst_value_miss = 0.0;
-  with_fixed_degree(n, [&]<int Degree>() {
-    // The point rows but an open system's last take their bases from a block at a time (the
-    // bits of row_entries', as in the fit's own rows); the other rows from row_entries.
-    PointRowBases<Degree> bases;
-    const std::size_t a = problem.left.size();
-    const std::size_t last_point = problem.intervals() - 1;
-    std::array<double, max_degree + 2> N;
-    for_each_row(
-        problem,
-        [&](std::size_t row, const Row& r) {
-          double* out = residual.empty() ? nullptr : residual.data() + row * d;
-          // Rows of order 0, the points: their misses, against largest_p (see worst_value_miss),
-          // over `count` entries from coefficient row cj. (A local maximum: the residual's
-          // stores could alias what the lambda captures.)
-          const auto value_misses = [&](const double* basis, const double* cj, auto count)
-              __attribute__((always_inline)) {
-            double row_miss = 0.0;
-            for (std::size_t k = 0; k < d; ++k) {
-              double value = 0.0;
-              for (std::size_t q = 0; q < count; ++q) value += basis[q] * cj[q * d + k];
-              const double miss = r.target[k] - value;
-              if (out != nullptr) out[k] = miss;
-              row_miss = larger_or_nan(row_miss, std::abs(miss));
-            }
-            worst_value_miss = larger_or_nan(worst_value_miss, row_miss);
-          };
-          if (row >= a && row - a <= last_point) {  // point row i: span i + n at t_i, n + 1 entries
-            const std::size_t i = row - a;
-            const double* basis = bases.row(knots, problem.points.t, n, i, last_point);
-            if constexpr (Degree > 0) {
-              value_misses(basis, c.data() + i * d, std::integral_constant<std::size_t, Degree + 1>());
-            } else {
-              value_misses(basis, c.data() + i * d, static_cast<std::size_t>(n) + 1);
-            }
-            return;
-          }
-          std::size_t count = 0;
-          const double* cj = c.data() + row_entries(knots, n, r, N, count) * d;
-          if (r.order == 0) {  // an open system's last point row
-            value_misses(N.data(), cj, count);
-            return;
-          }
-          double row_worst = 0.0;  // against each value's own magnitude
-          for (std::size_t k = 0; k < d; ++k) {
-            double value = 0.0;
-            double magnitude = std::abs(r.target[k]);
-            for (std::size_t q = 0; q < count; ++q) {
-              value += N[q] * cj[q * d + k];
-              magnitude += std::abs(N[q] * cj[q * d + k]);
-            }
-            const double miss = r.target[k] - value;
-            if (out != nullptr) out[k] = miss;
-            row_worst =
-                larger_or_nan(row_worst, std::abs(miss) / std::max(magnitude, std::numeric_limits<double>::min()));
-          }
-          worst = larger_or_nan(worst, row_worst);
-        },
-        include_points);
-  });
-  worst = larger_or_nan(worst, worst_value_miss / largest_p);
-  std::array<double, max_degree + 2> N;
+  RowMisses misses;
+  with_fixed_degree(n, [&]<int Degree>() { misses = row_misses<Degree>(problem, knots, c, residual, include_points); });
+  // largest_p is a positive double, so fl(|m| / largest_p) is monotonic in |m|: the largest
+  // quotient is the largest |miss| divided once.
+  const double worst = larger_or_nan(misses.worst_relative, misses.largest_value_miss / largest_p);
   if (!residual.empty() && include_points) {  // jump rows: as narrow_jump_row made them
     const std::size_t a = problem.left.size();
+    std::array<double, max_degree + 2> N;
     for_each_row(
         problem,
         [&](std::size_t r, const Row& row) {
