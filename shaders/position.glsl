@@ -83,8 +83,9 @@ REAL block_position(CurveRecord curve, uint g) {
   return sample_position(curve, g, outside);
 }
 // The BLOCK consecutive samples from `first` the same way, one by one, in the frames of the
-// span cache and the _next cache (vec4 blocks; float64: both t).
-void block_positions(CurveRecord curve, uint first, out REAL x[BLOCK], out REAL x_next[BLOCK]) {
+// span cache and the _next cache (vec4 blocks; float64: both t, whatever the origins).
+void block_positions(CurveRecord curve, uint first, REAL origin, REAL origin_next, out REAL x[BLOCK],
+                     out REAL x_next[BLOCK]) {
   for (int i = 0; i < BLOCK; ++i) x[i] = block_position(curve, first + uint(i));
   x_next = x;
 }
@@ -246,16 +247,20 @@ void next_frame_anchor() {
   next_anchor = pair_sum(vec2(anchor_position, anchor_low), -vec2(span_width, left_remainder));
 }
 // The BLOCK consecutive samples from `first` the same way, in the span cache's frame (x) and in
-// the _next cache's (x_next): the first one's hi and lo parts, and each next one i steps on
-// (i * step_high is exact), so a sample costs three additions (x_next two more); about an ulp of
-// the span's width further from exact than anchored_position. x_next shares x's low parts: its
-// own differ from them by a constant of the block, added to its first sample's hi part, which is
-// small for the samples that lie in span j + 1 (where x_next is read).
-void block_positions(CurveRecord curve, uint first, out REAL x[BLOCK], out REAL x_next[BLOCK]) {
+// the _next cache's (x_next), each less that frame's origin (the spans' Taylor pieces' middles):
+// the first one's hi and lo parts, and each next one i steps on (i * step_high is exact), so a
+// sample costs three additions (x_next two more); about an ulp of the span's width further from
+// exact than anchored_position. x_next shares x's low parts: its own differ from them by a
+// constant of the block, added to its first sample's hi part, which is small for the samples
+// that lie in span j + 1 (where x_next is read).
+void block_positions(CurveRecord curve, uint first, REAL origin, REAL origin_next, out REAL x[BLOCK],
+                     out REAL x_next[BLOCK]) {
   const REAL k = REAL(int(first - anchor_sample));
-  precise REAL near = k * step_high + anchor_position;
+  // The step from the anchor first: that sum is small in the frame (exact where it cancels), where
+  // the anchor less a narrow span's middle would round at the wide span's scale.
+  precise REAL near = (k * step_high + anchor_position) - origin;
   precise REAL rest = k * step_low + anchor_low;
-  precise REAL near_next = k * step_high + next_anchor.x;
+  precise REAL near_next = (k * step_high + next_anchor.x) - origin_next;
   precise REAL rest_next = k * step_low + next_anchor.y;
   precise REAL start_next = near_next + (rest_next - rest);
   for (int i = 0; i < BLOCK; ++i) {

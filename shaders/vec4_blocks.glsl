@@ -12,6 +12,95 @@ uint whole_windows(uint team) {
   return team >= job.count ? 0u : min(uint(RUN / BLOCK), (job.count - team) / uint(BLOCK * LANES));
 }
 
+#ifndef BSPLINE_FLOAT64
+// float32's blocks up to degree 3 take each cached span's polynomial in Taylor form about the
+// span's middle, piece[k] = f^(k)(mid) / k!, so that a sample costs n multiply-adds (Horner's
+// rule in y = x - mid) instead of de Boor's n (n + 1) / 2 combinations; a span's conversion,
+// computed once for the samples of all its windows, costs about what de Boor takes for a few of
+// them. The conversion computes only with the cache's local numbers: f^(k)'s coefficients by
+// differencing those of f^(k-1) over the cached reciprocals (the triangle's level n - k + 1,
+// whose widths each hold the span, so that a difference's rounding times |y|^k <= (h / 2)^k
+// stays a few ulps of the coefficients), each evaluated at mid by de Boor's algorithm, whose
+// combinations are convex there.
+// Horner's rounding is a few ulps of sum |piece[k]| |y|^k, which for |y| <= h / 2 is at most
+// Chebyshev's (1 + sqrt 2)^n / 2 times the piece's largest value on the span: 7 for the cubic,
+// 41 for the quintic. Above degree 3, where spans between much narrower neighbours approach
+// that, each sample takes de Boor's algorithm instead.
+const bool TAYLOR_PIECES = DEGREE <= 3;
+REAL piece[BASIS];
+REAL piece_next[BASIS];
+REAL middle, middle_next;  // the spans' middles in their frames
+
+// De Boor's algorithm at x for the spline of degree p <= n whose coefficients on the cached
+// span are d[0..p] (the cache's knots and reciprocals; n: the cache's degree): d[p] becomes the
+// value. Level l's denominators are those of the basis triangle's level p + 1 - l.
+void de_boor(REAL x, int n, int p, bool next, inout REAL d[BASIS]) {
+  for (int l = 1; l <= MAX_DEGREE; ++l) {
+    if (l > p) continue;
+    const int q = p + 1 - l;
+    const int level = q * (q - 1) / 2;
+    for (int r = MAX_DEGREE; r >= 1; --r) {  // r = p .. l, downwards: d[r - 1] is still level l - 1's
+      if (r > p || r < l) continue;
+      const int i = r - l;
+      precise REAL alpha = (x - cached_knot(next, n + i - q)) * cached_inverse(next, level + i);
+      d[r] = d[r - 1] + alpha * (d[r] - d[r - 1]);
+    }
+  }
+}
+
+// The Taylor piece of the span cache (next false) or of the _next cache, about its middle.
+void take_piece(int n, bool next) {
+  const REAL mid = (next ? span_width_next : span_width) * REAL(0.5);
+  REAL d[BASIS];  // f^(k)'s coefficients divided by n! / (n - k)!
+  for (int r = 0; r <= MAX_DEGREE; ++r) {
+    if (r <= n) d[r] = cached_coefficient(next, r);
+  }
+  precise REAL binomial = REAL(1);  // C(n, k): an integer below 2^24, so exact
+  for (int k = 0; k <= MAX_DEGREE; ++k) {
+    if (k > n) continue;
+    const int p = n - k;
+    REAL at_mid[BASIS];  // (arrays sized by specialization constants: element by element)
+    for (int r = 0; r <= MAX_DEGREE; ++r) at_mid[r] = d[r];
+    de_boor(mid, n, p, next, at_mid);
+    const REAL coefficient = binomial * at_mid[p];
+    if (next) {
+      piece_next[k] = coefficient;
+    } else {
+      piece[k] = coefficient;
+    }
+    binomial = binomial * REAL(p) / REAL(k + 1);
+    for (int i = 0; i < MAX_DEGREE; ++i) {
+      if (i < p) d[i] = (d[i + 1] - d[i]) * cached_inverse(next, p * (p - 1) / 2 + i);
+    }
+  }
+  if (next) {
+    middle_next = mid;
+  } else {
+    middle = mid;
+  }
+}
+
+// float32's value at y, the position less the origin of the cache `next` picks (its middle, or
+// above degree 3 its frame's origin, l_j): by Horner's rule on its piece, or by de Boor's
+// algorithm on the cache.
+REAL block_value(REAL y, int n, bool next) {
+  if (!TAYLOR_PIECES) {
+    REAL d[BASIS];
+    for (int r = 0; r <= MAX_DEGREE; ++r) {
+      if (r <= n) d[r] = cached_coefficient(next, r);
+    }
+    de_boor(y, n, n, next, d);
+    return d[n];
+  }
+  REAL value = next ? piece_next[n] : piece[n];
+  for (int q = 1; q <= MAX_DEGREE; ++q) {
+    const int k = n - q;
+    if (k >= 0) value = value * y + (next ? piece_next[k] : piece[k]);
+  }
+  return value;
+}
+#endif
+
 // The _next cache as a copy of the span cache (span j), or the span cache as a copy of _next:
 // what their samples read. Element by element: arrays sized by specialization constants cannot
 // be assigned at once. (float32's widths and remainders are not the caches' but the stepping's:
@@ -31,6 +120,10 @@ void copy_next_to_cache() {
   for (int k = 0; k < INVERSES; ++k) inverse[k] = inverse_next[k];
 #ifndef BSPLINE_FLOAT64
   span_width = span_width_next;
+  if (TAYLOR_PIECES) {
+    for (int k = 0; k < BASIS; ++k) piece[k] = piece_next[k];
+    middle = middle_next;
+  }
 #endif
 }
 
@@ -69,50 +162,29 @@ void step_next_cache(CurveRecord curve, uint j_next, int n) {
   span_width_next = span_width;
   span_width = width;
   span_reach = span_width + span_width_next;
+  if (TAYLOR_PIECES) take_piece(n, true);
 #endif
   next_frame_anchor();  // the anchor, in span j's frame, in the new _next cache's too
 }
 
-#ifndef BSPLINE_FLOAT64
-// float32's value at x (the frame of the cache `next` picks) by de Boor's algorithm: the span's
-// n + 1 coefficients combined level by level, d_r <- d_{r-1} + alpha (d_r - d_{r-1}), alpha =
-// (x - lambda_{j-n+r}) / (lambda_{j+1+r-p} - lambda_{j-n+r}). Level p's denominators are those of
-// the basis triangle's level n + 1 - p, so it reads the same cache. For one component it takes
-// about a quarter fewer operations than the triangle and the sum (three differences x - lambda
-// instead of six), and on lavapipe the blocks' time is their arithmetic and their stores. Its
-// combinations are convex inside the span: the rounding stays within float32's bound. float64
-// keeps the triangle, whose order of operations is the CPU's.
-REAL de_boor(REAL x, int n, bool next) {
-  REAL d[BASIS];
-  for (int r = 0; r <= MAX_DEGREE; ++r) {
-    if (r <= n) d[r] = cached_coefficient(next, r);
-  }
-  for (int p = 1; p <= MAX_DEGREE; ++p) {
-    if (p > n) continue;
-    const int q = n + 1 - p;  // the triangle's level with these denominators
-    const int level = q * (q - 1) / 2;
-    for (int r = MAX_DEGREE; r >= 1; --r) {  // r = n .. p, downwards: d_{r-1} is still level p - 1's
-      if (r > n || r < p) continue;
-      const int i = r - p;
-      precise REAL alpha = (x - cached_knot(next, n + i - q)) * cached_inverse(next, level + i);
-      d[r] = d[r - 1] + alpha * (d[r] - d[r - 1]);
-    }
-  }
-  return d[n];
-}
-#endif
 
 // VEC4_BLOCKS: this lane's BLOCK samples from `first`, each in span j (the cache) or j + 1
 // (the _next cache) as it lies, stored as one vector: float64 by the basis triangle, float32 by
-// de Boor's algorithm.
+// its span's Taylor piece (or de Boor's algorithm).
 void evaluate_block(CurveRecord curve, uint first, int n, uint j, uint last_span) {
   REAL v[BLOCK];
   REAL positions_of_block[BLOCK];
   REAL in_next_frame[BLOCK];
-  block_positions(curve, first, positions_of_block, in_next_frame);
+#ifdef BSPLINE_FLOAT64
+  const REAL origin = REAL(0), origin_next = REAL(0), next_begins = next_begin(n);
+#else
+  const REAL origin = TAYLOR_PIECES ? middle : REAL(0), origin_next = TAYLOR_PIECES ? middle_next : REAL(0);
+  const REAL next_begins = next_begin(n) - origin;  // (exact: the middle is half the width)
+#endif
+  block_positions(curve, first, origin, origin_next, positions_of_block, in_next_frame);
   for (int i = 0; i < BLOCK; ++i) {
     const REAL x = positions_of_block[i];
-    bool next = x >= next_begin(n);  // past l_{j+1}
+    bool next = x >= next_begins;  // past l_{j+1}
 #ifdef BSPLINE_FLOAT64
     REAL N[BASIS];
     REAL T[BASIS];
@@ -123,7 +195,7 @@ void evaluate_block(CurveRecord curve, uint first, int n, uint j, uint last_span
     }
     v[i] = DERIVATIVE > n ? REAL(0) : sum;  // (inside the domain: never NaN)
 #else
-    v[i] = de_boor(next ? in_next_frame[i] : x, n, next);  // (float32's DERIVATIVE is 0)
+    v[i] = block_value(next ? in_next_frame[i] : x, n, next);  // (float32's DERIVATIVE is 0)
 #endif
   }
   values4[(curve.output_base + first - curve.sample_start) / uint(BLOCK)] = REAL4(v[0], v[1], v[2], v[3]);
@@ -153,6 +225,9 @@ uint evaluate_blocks(uint first_sample, uint w) {
   if (j < last_span) {  // _next: span j + 1
     copy_cache_to_next();
     step_next_cache(curve, j + 1u, n);
+#ifndef BSPLINE_FLOAT64
+    if (TAYLOR_PIECES) take_piece(n, false);
+#endif
   }
   bool unplaced;
   REAL x_last = span_position(curve, team + w * window + window - 1u, j, last_span, outside, unplaced);
