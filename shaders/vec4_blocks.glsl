@@ -27,6 +27,10 @@ uint whole_windows(uint team) {
 // 41 for the quintic. Above degree 3, where spans between much narrower neighbours approach
 // that, each sample takes de Boor's algorithm instead.
 const bool TAYLOR_PIECES = DEGREE <= 3;
+#else
+const bool TAYLOR_PIECES = false;  // float64 keeps the basis triangle: its bits are the CPU's
+#endif
+#ifndef BSPLINE_FLOAT64
 REAL piece[BASIS];
 REAL piece_next[BASIS];
 REAL middle, middle_next;  // the spans' middles in their frames
@@ -48,12 +52,13 @@ void de_boor(REAL x, int n, int p, bool next, inout REAL d[BASIS]) {
   }
 }
 
-// The Taylor piece of the span cache (next false) or of the _next cache, about its middle.
-void take_piece(int n, bool next) {
-  const REAL mid = (next ? span_width_next : span_width) * REAL(0.5);
+// The Taylor piece of the span in the cache, of width `width`, about its middle: into
+// piece_next and middle_next (the pieces' stepping keeps the cache at the newest span).
+void take_piece(int n, REAL width) {
+  const REAL mid = width * REAL(0.5);
   REAL d[BASIS];  // f^(k)'s coefficients divided by n! / (n - k)!
   for (int r = 0; r <= MAX_DEGREE; ++r) {
-    if (r <= n) d[r] = cached_coefficient(next, r);
+    if (r <= n) d[r] = c[r];
   }
   precise REAL binomial = REAL(1);  // C(n, k): an integer below 2^24, so exact
   for (int k = 0; k <= MAX_DEGREE; ++k) {
@@ -61,23 +66,29 @@ void take_piece(int n, bool next) {
     const int p = n - k;
     REAL at_mid[BASIS];  // (arrays sized by specialization constants: element by element)
     for (int r = 0; r <= MAX_DEGREE; ++r) at_mid[r] = d[r];
-    de_boor(mid, n, p, next, at_mid);
-    const REAL coefficient = binomial * at_mid[p];
-    if (next) {
-      piece_next[k] = coefficient;
-    } else {
-      piece[k] = coefficient;
-    }
+    de_boor(mid, n, p, false, at_mid);
+    piece_next[k] = binomial * at_mid[p];
     binomial = binomial * REAL(p) / REAL(k + 1);
     for (int i = 0; i < MAX_DEGREE; ++i) {
-      if (i < p) d[i] = (d[i + 1] - d[i]) * cached_inverse(next, p * (p - 1) / 2 + i);
+      if (i < p) d[i] = (d[i + 1] - d[i]) * inverse[p * (p - 1) / 2 + i];
     }
   }
-  if (next) {
-    middle_next = mid;
-  } else {
-    middle = mid;
-  }
+  middle_next = mid;
+}
+
+// With Taylor pieces the blocks read only the two spans' pieces and widths, so the caches do
+// not swap: the span cache steps on to `j_next` in place and gives the second piece, the first
+// taking the one before (span j_next - 1). The anchor must lie in span j_next - 1's frame.
+void step_pieces(CurveRecord curve, uint j_next, int n) {
+  for (int k = 0; k < BASIS; ++k) piece[k] = piece_next[k];
+  middle = middle_next;
+  const REAL width = span_width_next;
+  next_span(curve, j_next, n, 1);
+  span_width_next = span_width;
+  span_width = width;
+  span_reach = span_width + span_width_next;
+  take_piece(n, span_width_next);
+  next_frame_anchor();  // the anchor, in span j's frame, in span j_next's too
 }
 
 // float32's value at y, the position less the origin of the cache `next` picks (its middle, or
@@ -95,7 +106,7 @@ REAL block_value(REAL y, int n, bool next) {
   REAL value = next ? piece_next[n] : piece[n];
   for (int q = 1; q <= MAX_DEGREE; ++q) {
     const int k = n - q;
-    if (k >= 0) value = value * y + (next ? piece_next[k] : piece[k]);
+    if (k >= 0) value = fma(value, y, next ? piece_next[k] : piece[k]);
   }
   return value;
 }
@@ -120,10 +131,6 @@ void copy_next_to_cache() {
   for (int k = 0; k < INVERSES; ++k) inverse[k] = inverse_next[k];
 #ifndef BSPLINE_FLOAT64
   span_width = span_width_next;
-  if (TAYLOR_PIECES) {
-    for (int k = 0; k < BASIS; ++k) piece[k] = piece_next[k];
-    middle = middle_next;
-  }
 #endif
 }
 
@@ -162,9 +169,34 @@ void step_next_cache(CurveRecord curve, uint j_next, int n) {
   span_width_next = span_width;
   span_width = width;
   span_reach = span_width + span_width_next;
-  if (TAYLOR_PIECES) take_piece(n, true);
 #endif
   next_frame_anchor();  // the anchor, in span j's frame, in the new _next cache's too
+}
+
+// The blocks' two spans become span j_next - 1 (from the _next cache, or with Taylor pieces
+// the newer piece) and j_next.
+void step_caches(CurveRecord curve, uint j_next, int n) {
+#ifndef BSPLINE_FLOAT64
+  if (TAYLOR_PIECES) {
+    step_pieces(curve, j_next, n);
+    return;
+  }
+#endif
+  copy_next_to_cache();
+  step_next_cache(curve, j_next, n);
+}
+// The blocks' first two spans, j (in the span cache) and j + 1.
+void first_caches(CurveRecord curve, uint j, int n) {
+#ifndef BSPLINE_FLOAT64
+  if (TAYLOR_PIECES) {
+    span_width_next = span_width;
+    take_piece(n, span_width);  // span j's, which step_pieces makes the first
+    step_pieces(curve, j + 1u, n);
+    return;
+  }
+#endif
+  copy_cache_to_next();
+  step_next_cache(curve, j + 1u, n);
 }
 
 
@@ -222,13 +254,7 @@ uint evaluate_blocks(uint first_sample, uint w) {
   uint cached_span = 0xffffffffu;
   REAL x_first;
   uint j = locate(curve, team + w * window, n, 1, first_span, last_span, cached_span, x_first, outside);
-  if (j < last_span) {  // _next: span j + 1
-    copy_cache_to_next();
-    step_next_cache(curve, j + 1u, n);
-#ifndef BSPLINE_FLOAT64
-    if (TAYLOR_PIECES) take_piece(n, false);
-#endif
-  }
+  if (j < last_span) first_caches(curve, j, n);
   bool unplaced;
   REAL x_last = span_position(curve, team + w * window + window - 1u, j, last_span, outside, unplaced);
   if (unplaced || !(j < last_span && x_first >= span_begin(n) && x_first <= x_last && x_last < next_end(n))) return w;
@@ -249,9 +275,8 @@ uint evaluate_blocks(uint first_sample, uint w) {
     REAL x_start = block_position(curve, team + w * window);
     if (!(j + 1u < last_span && x_start >= next_begin(n))) return w;
     follow_frame(left_remainder);
-    ++j;  // the span cache takes _next's span, and _next the one after
-    copy_next_to_cache();
-    step_next_cache(curve, j + 1u, n);
+    ++j;  // the first span takes the second's place, and the second the one after
+    step_caches(curve, j + 1u, n);
     x_start = block_position(curve, team + w * window);
     x_last = span_position(curve, team + w * window + window - 1u, j, last_span, outside, unplaced);
     if (unplaced || !(x_start <= x_last && x_last < next_end(n))) return w;

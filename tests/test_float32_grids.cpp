@@ -185,24 +185,33 @@ TEST_F(Vulkan, Float32BatchGridsLieAtTheDoubleT) {
 // Spans of 1e-3 with one of 4e-6 among them every 20 (random values: steep in the narrow ones),
 // a grid dense enough for windows that end in a narrow span (vec4 blocks): a sample of a narrow span that shares a
 // window with the wide span before it is placed from l_{j+1}, not at the wide span's scale (which leaves about 2^-24 of
-// 1e-3, 1e-5 of the narrow span).
+// 1e-3, 1e-5 of the narrow span). Then widths spread at random over three decades, where the Taylor pieces of degrees
+// up to 3 (shaders/vec4_blocks.glsl) convert spans between much narrower and much wider neighbours.
 TEST_F(Vulkan, Float32BlocksKeepANarrowSpansDigits) {
-  std::vector<double> t = {28.8};
-  for (int i = 1; i <= 200; ++i) t.push_back(t.back() + (i % 20 == 7 ? 4e-6 : 1e-3));
-  const std::vector<double> p = oracle::random_values(t.size(), 31);
+  std::vector<double> narrow = {28.8};
+  for (int i = 1; i <= 200; ++i) narrow.push_back(narrow.back() + (i % 20 == 7 ? 4e-6 : 1e-3));
+  std::vector<double> spread = {-3.0};
+  std::mt19937_64 random(33);
+  std::uniform_real_distribution<double> decades(-3.0, 0.0);
+  for (int i = 1; i <= 200; ++i) spread.push_back(spread.back() + std::pow(10.0, decades(random)));
   double worst = 0;
-  for (int degree : {1, 3}) {
-    const Spline s = interpolate({t, p, 1}, degree, Boundary::natural());
-    Evaluator evaluator(*context_, s, Precision::f32);
-    const std::size_t count = 2'000'001;  // 40 samples in a narrow span, a window in 3
-    for (int order = 0; order < degree; ++order) {
-      const double a = s.domain_begin(), b = s.domain_end();
-      const double error = grid_error(s, count, a, b, order, streamed(evaluator, count, a, b, order));
-      EXPECT_TRUE(bspline::vulkan::testing::last_job_took_vec4_blocks(evaluator));
-      EXPECT_LE(error, 2e-6) << "degree " << degree << " order " << order;
-      worst = std::max(worst, error);
+  for (const std::vector<double>& t : {narrow, spread}) {
+    const std::vector<double> p = oracle::random_values(t.size(), 31);
+    for (int degree : {1, 3, 5}) {  // degree 5's orders 0 and 1 take de Boor's algorithm
+      const Spline s = interpolate({t, p, 1}, degree, Boundary::natural());
+      Evaluator evaluator(*context_, s, Precision::f32);
+      const std::size_t count = 2'000'001;  // 40 samples in a narrow span, a window in 3
+      for (int order = 0; order < degree; ++order) {
+        const double a = s.domain_begin(), b = s.domain_end();
+        const double error = grid_error(s, count, a, b, order, streamed(evaluator, count, a, b, order));
+        EXPECT_TRUE(bspline::vulkan::testing::last_job_took_vec4_blocks(evaluator));
+        EXPECT_LE(error, 2e-6) << "degree " << degree << " order " << order;
+        worst = std::max(worst, error);
+      }
     }
   }
-  std::printf("[ measured ] float32 vec4 blocks over spans 250 times narrower than their neighbours: worst %.3g\n",
-              worst);
+  std::printf(
+      "[ measured ] float32 vec4 blocks over spans 250 times narrower than their neighbours and widths over three "
+      "decades: worst %.3g\n",
+      worst);
 }
