@@ -21,11 +21,10 @@ uint whole_windows(uint team) {
 // differencing those of f^(k-1) over the cached reciprocals (the triangle's level n - k + 1,
 // whose widths each hold the span, so that a difference's rounding times |y|^k <= (h / 2)^k
 // stays a few ulps of the coefficients), each evaluated at mid by de Boor's algorithm, whose
-// combinations are convex there.
-// Horner's rounding is a few ulps of sum |piece[k]| |y|^k, which for |y| <= h / 2 is at most
-// Chebyshev's (1 + sqrt 2)^n / 2 times the piece's largest value on the span: 7 for the cubic,
-// 41 for the quintic. Above degree 3, where spans between much narrower neighbours approach
-// that, each sample takes de Boor's algorithm instead.
+// combinations are convex there. Horner's rounding is a few ulps of sum |piece[k]| |y|^k, which
+// for |y| <= h / 2 is at most Chebyshev's (1 + sqrt 2)^n / 2 times the piece's largest value on
+// the span: 7 for the cubic, 41 for the quintic. Above degree 3, where spans between much
+// narrower neighbours approach that, each sample takes de Boor's algorithm instead.
 const bool TAYLOR_PIECES = DEGREE <= 3;
 #else
 const bool TAYLOR_PIECES = false;  // float64 keeps the basis triangle: its bits are the CPU's
