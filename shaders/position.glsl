@@ -247,7 +247,7 @@ void next_frame_anchor() {
   next_anchor = pair_sum(vec2(anchor_position, anchor_low), -vec2(span_width, left_remainder));
 }
 // The BLOCK consecutive samples from `first` the same way, in the span cache's frame (x) and in
-// the _next cache's (x_next), each less that frame's origin (the spans' Taylor pieces' middles):
+// the _next cache's (x_next), each less that frame's origin (the Taylor pieces' middles, or 0):
 // the first one's hi and lo parts, and each next one i steps on (i * step_high is exact), so a
 // sample costs three additions (x_next two more); about an ulp of the span's width further from
 // exact than anchored_position. x_next shares x's low parts: its own differ from them by a
