@@ -5,7 +5,8 @@
 // shader's oracle in float64. `precise` keeps the compiler from fusing multiply-adds the CPU does
 // not fuse. float32 evaluates in each span's own frame (shaders/position.glsl) and takes
 // derivatives as splines of lower degree (shaders/interface.h), so DERIVATIVE is 0 there; its
-// vec4 blocks (one component) take each span's Taylor piece from the same cache (vec4_blocks.glsl).
+// vec4 blocks (one component) take each span's Taylor piece up to degree 3, and de Boor's
+// algorithm above, from the same cache (vec4_blocks.glsl).
 // One curve comes from the push constants; a batch (BATCH = 1) from the curve table, each
 // invocation finding its first sample's curve by bisection over the curves' sample_start
 // (each curve's samples begin a run: the samples between curves are gaps, skipped).
