@@ -133,8 +133,8 @@ void copy_next_to_cache() {
 #endif
 }
 
-// Where the _next cache's span begins and ends in the span cache's frame: float64's frame is t
-// for both; float32's starts at l_j for the span cache.
+// Where the blocks' second span (j + 1) begins and ends in the first's frame: float64's frame is
+// t for both; float32's starts at l_j.
 #ifdef BSPLINE_FLOAT64
 REAL next_begin(int n) { return lambda_next[cached_half(n) - 1]; }
 REAL next_end(int n) { return lambda_next[cached_half(n)]; }
