@@ -34,19 +34,30 @@ REAL piece[BASIS];
 REAL piece_next[BASIS];
 REAL middle, middle_next;  // the spans' middles in their frames
 
-// De Boor's algorithm at x for the spline of degree p <= n whose coefficients on the cached
-// span are d[0..p] (the cache's knots and reciprocals; n: the cache's degree): d[p] becomes the
-// value. Level l's denominators are those of the basis triangle's level p + 1 - l.
-void de_boor(REAL x, int n, int p, bool next, inout REAL d[BASIS]) {
+// De Boor's weights at x for the cache `next` picks (n: the cache's degree), by the width q of
+// their knot difference: alpha[q (q - 1) / 2 + i] = (x - l_{j+1+i-q}) / (l_{j+1+i} - l_{j+1+i-q}),
+// the reciprocals' indices. They serve the splines of every degree p <= n on the span.
+void de_boor_weights(REAL x, int n, bool next, out REAL alpha[INVERSES]) {
+  for (int q = 1; q <= MAX_DEGREE; ++q) {
+    for (int i = 0; i < MAX_DEGREE; ++i) {
+      if (q > n || i >= q) continue;
+      const int k = q * (q - 1) / 2 + i;
+      precise REAL weight = (x - cached_knot(next, n + i - q)) * cached_inverse(next, k);
+      alpha[k] = weight;
+    }
+  }
+}
+
+// De Boor's algorithm with those weights for the spline of degree p <= n whose coefficients on
+// the span are d[0..p]: d[p] becomes the value. Level l's weights are those of width p + 1 - l.
+void de_boor(int p, REAL alpha[INVERSES], inout REAL d[BASIS]) {
   for (int l = 1; l <= MAX_DEGREE; ++l) {
     if (l > p) continue;
     const int q = p + 1 - l;
     const int level = q * (q - 1) / 2;
     for (int r = MAX_DEGREE; r >= 1; --r) {  // r = p .. l, downwards: d[r - 1] is still level l - 1's
       if (r > p || r < l) continue;
-      const int i = r - l;
-      precise REAL alpha = (x - cached_knot(next, n + i - q)) * cached_inverse(next, level + i);
-      d[r] = d[r - 1] + alpha * (d[r] - d[r - 1]);
+      d[r] = d[r - 1] + alpha[level + r - l] * (d[r] - d[r - 1]);
     }
   }
 }
@@ -55,6 +66,8 @@ void de_boor(REAL x, int n, int p, bool next, inout REAL d[BASIS]) {
 // piece_next and middle_next (the pieces' stepping keeps the cache at the newest span).
 void take_piece(int n, REAL width) {
   const REAL mid = width * REAL(0.5);
+  REAL alpha[INVERSES];
+  de_boor_weights(mid, n, false, alpha);
   REAL d[BASIS];  // f^(k)'s coefficients divided by n! / (n - k)!
   for (int r = 0; r <= MAX_DEGREE; ++r) {
     if (r <= n) d[r] = c[r];
@@ -65,7 +78,7 @@ void take_piece(int n, REAL width) {
     const int p = n - k;
     REAL at_mid[BASIS];  // (arrays sized by specialization constants: element by element)
     for (int r = 0; r <= MAX_DEGREE; ++r) at_mid[r] = d[r];
-    de_boor(mid, n, p, false, at_mid);
+    de_boor(p, alpha, at_mid);
     piece_next[k] = binomial * at_mid[p];
     binomial = binomial * REAL(p) / REAL(k + 1);
     for (int i = 0; i < MAX_DEGREE; ++i) {
@@ -99,7 +112,9 @@ REAL block_value(REAL y, int n, bool next) {
     for (int r = 0; r <= MAX_DEGREE; ++r) {
       if (r <= n) d[r] = cached_coefficient(next, r);
     }
-    de_boor(y, n, n, next, d);
+    REAL alpha[INVERSES];
+    de_boor_weights(y, n, next, alpha);
+    de_boor(n, alpha, d);
     return d[n];
   }
   REAL value = next ? piece_next[n] : piece[n];
