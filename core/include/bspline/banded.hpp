@@ -129,14 +129,15 @@ class BandedLU {
 
   BandedLU() = default;
   detail::BandedFactors factors() const;
-  template <typename Rows, typename Substitution>
+  // The elimination of from_rows(); FixedWidth > 0 is width_, known at compile time.
+  template <std::size_t FixedWidth, typename Rows, typename Substitution>
   void factor(Rows& rows, Substitution* substitution);
   // Steps k, k + 1, ... while they are tridiagonal (see detail::BandedFactors::tridiagonal;
   // step k must be): the natural cubic's interior, where the pivot row's entries are carried
   // from step to step in registers, off memory. The same arithmetic as eliminate(). Builds
   // one row ahead per step; returns the first step not taken.
   template <typename Build, typename Substitution>
-  std::size_t eliminate_tridiagonal(std::size_t k, std::size_t& built, Build& build, Substitution* substitution,
+  std::size_t eliminate_tridiagonal(std::size_t k, std::size_t& built, Build build, Substitution* substitution,
                                     double negligible, double& growth);
   // Step k of the elimination: pivot, swap, and eliminate column k from the `below` rows under
   // row k, over the `right` columns right of the diagonal (fixed > 0: unrolled). Always inlined

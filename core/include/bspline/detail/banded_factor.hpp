@@ -267,16 +267,21 @@ BandedLU BandedLU::from_rows(Rows& rows, std::span<double> rhs, std::size_t colu
   detail::with_substitution(lu.factors(), rhs.data(), columns, [&](auto substitution) {
     detail::InverseBound bound(lu.factors(), bound_rows);
     if (!rhs.empty() && bound_rows.first < bound_rows.last) substitution.bound = &bound;  // rides along
-    lu.factor(rows, rhs.empty() ? nullptr : &substitution);
+    // The natural cubic's width, compiled apart: its row loops unroll.
+    if (lu.width_ == 4) {
+      lu.factor<4>(rows, rhs.empty() ? nullptr : &substitution);
+    } else {
+      lu.factor<0>(rows, rhs.empty() ? nullptr : &substitution);
+    }
     if (substitution.bound != nullptr) lu.bound_ = Bound{bound_rows, bound.worst()};
   });
   return lu;
 }
 
-template <typename Rows, typename Substitution>
+template <std::size_t FixedWidth, typename Rows, typename Substitution>
 void BandedLU::factor(Rows& rows, Substitution* substitution) {
   const std::size_t n = size_;
-  const std::size_t w = width_;
+  const std::size_t w = FixedWidth > 0 ? FixedWidth : width_;
   double* data = data_.data();
   detail::BandedRowInfo* info = info_.data();
   const detail::BandedFactors f = factors();
@@ -286,7 +291,8 @@ void BandedLU::factor(Rows& rows, Substitution* substitution) {
   // entry lands in [0.5, 1); derivative rows of close knots are large without it), just
   // before the first step that uses it, while it is in cache.
   const std::size_t columns = substitution != nullptr ? substitution->columns() : 0;
-  auto build = [&](std::size_t r) __attribute__((always_inline)) {
+  // By value, and handed on by value: its captures then stay in registers in the loops.
+  auto build = [ data, w, n, info, columns, substitution, &rows ](std::size_t r) __attribute__((always_inline)) {
     double* row = data + r * w;
     double* rhs = substitution != nullptr ? substitution->b + r * columns : nullptr;
     // The slots a fill leaves zero are read by the scan below: ask for the band's memory (fresh,
@@ -338,7 +344,7 @@ void BandedLU::factor(Rows& rows, Substitution* substitution) {
 }
 
 template <typename Build, typename Substitution>
-std::size_t BandedLU::eliminate_tridiagonal(std::size_t k, std::size_t& built, Build& build, Substitution* substitution,
+std::size_t BandedLU::eliminate_tridiagonal(std::size_t k, std::size_t& built, Build build, Substitution* substitution,
                                             double negligible, double& growth) {
   const std::size_t n = size_;
   const detail::BandedFactors f = factors();
