@@ -281,6 +281,7 @@ BandedLU BandedLU::from_rows(Rows& rows, std::span<double> rhs, std::size_t colu
 template <std::size_t FixedWidth, typename Rows, typename Substitution>
 void BandedLU::factor(Rows& rows, Substitution* substitution) {
   const std::size_t n = size_;
+  assert(FixedWidth == 0 || FixedWidth == width_);
   const std::size_t w = FixedWidth > 0 ? FixedWidth : width_;
   double* data = data_.data();
   detail::BandedRowInfo* info = info_.data();
