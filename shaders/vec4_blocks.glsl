@@ -25,11 +25,8 @@ uint whole_windows(uint team) {
 // for |y| <= h / 2 is at most Chebyshev's (1 + sqrt 2)^n / 2 times the piece's largest value on
 // the span: 7 for the cubic, 41 for the quintic. Above degree 3, where spans between much
 // narrower neighbours approach that, each sample takes de Boor's algorithm instead.
+// (float64 keeps the basis triangle: its bits are the CPU's.)
 const bool TAYLOR_PIECES = DEGREE <= 3;
-#else
-const bool TAYLOR_PIECES = false;  // float64 keeps the basis triangle: its bits are the CPU's
-#endif
-#ifndef BSPLINE_FLOAT64
 REAL piece[BASIS];
 REAL piece_next[BASIS];
 REAL middle, middle_next;  // the spans' middles in their frames
@@ -212,7 +209,6 @@ void first_caches(CurveRecord curve, uint j, int n) {
   copy_cache_to_next();
   step_next_cache(curve, j + 1u, n);
 }
-
 
 // VEC4_BLOCKS: this lane's BLOCK samples from `first`, each in span j (the cache) or j + 1
 // (the _next cache) as it lies, stored as one vector: float64 by the basis triangle, float32 by
